@@ -1,0 +1,33 @@
+# Every test is tests/test_<name>.c, linked against the static library
+# (so it may drive internal stages) unless stated otherwise.
+set(MDC_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+    "The shared data folder (meshes, hostile files); tests skip what is missing")
+
+function(mdc_add_test name)
+  cmake_parse_arguments(T "SHARED" "TIMEOUT" "SOURCES;ARGS" ${ARGN})
+  add_executable(test_${name} test_${name}.c ${T_SOURCES})
+  target_compile_options(test_${name} PRIVATE ${MDC_WARNINGS})
+  target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_${name} PRIVATE
+    MDC_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    MDC_TEST_SHARED_DIR="${MDC_SHARED_DIR}"
+    MDC_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MDC_TEST_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(T_SHARED)
+    target_link_libraries(test_${name} PRIVATE meshdecomp)
+  else()
+    target_link_libraries(test_${name} PRIVATE meshdecomp_static)
+  endif()
+  if(MDC_LIBM)
+    target_link_libraries(test_${name} PRIVATE m)
+  endif()
+  add_test(NAME ${name} COMMAND test_${name} ${T_ARGS})
+  if(T_TIMEOUT)
+    set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT})
+  else()
+    set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+  endif()
+endfunction()
+
+# ---- foundation (mesh model, API) ----
+mdc_add_test(mesh)
