@@ -57,6 +57,7 @@ endif()
 set(MDC_SOURCES
   src/common.c
   src/mesh.c
+  src/metrics.c
 )
 
 add_library(meshdecomp_objects OBJECT ${MDC_SOURCES})

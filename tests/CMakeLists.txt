@@ -31,3 +31,6 @@ endfunction()
 
 # ---- foundation (mesh model, API) ----
 mdc_add_test(mesh)
+
+# ---- segmentation metrics ----
+mdc_add_test(metrics)
