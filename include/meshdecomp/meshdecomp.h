@@ -375,35 +375,53 @@ MDC_API mdc_status mdc_seg_write_file(const char *path, const uint32_t *labels,
 /* Segmentation metrics (Chen, Golovinskiy, Funkhouser, "A Benchmark for 3D
  * Mesh Segmentation", SIGGRAPH 2009), with the weightings of the benchmark's
  * own evaluator. All are errors: 0 means identical, larger is worse.
+ * docs/metrics.md has the formulas and the human reference values.
  *
- * Labels have one entry per INPUT face (mdc_mesh_input_face_count). The
- * metrics are computed on the kept triangles (dropped degenerate and
- * duplicate faces carry no area and are left out). Labels are labels: two
- * regions with one label are one segment. */
+ * Labels have one entry per INPUT face (mdc_mesh_input_face_count), any
+ * uint32 values. The metrics are computed on the kept triangles (dropped
+ * degenerate and duplicate faces carry no area and are left out; their
+ * labels are not read). Labels are labels: two regions with one label are
+ * one segment. Results are deterministic (bit-identical run to run) and do
+ * not change when the labels of either labeling are renamed. */
 
 typedef struct mdc_seg_metrics {
     size_t struct_size;       /* set by the caller: sizeof */
-    double rand_index;        /* 1 - Rand index over face pairs */
+    double rand_index;        /* 1 - Rand index over triangle pairs (face
+                                 counts; denominator N(N-1)/2) */
     double hamming;           /* (rm + rf) / 2, area weighted */
-    double hamming_rm;        /* missing rate (reference as ground truth) */
-    double hamming_rf;        /* false-alarm rate */
-    double cut_discrepancy;   /* NaN when either labeling has no cut */
-    double gce;               /* global consistency error */
-    double lce;               /* local consistency error */
-    uint32_t test_segments;
+    double hamming_rm;        /* missing rate (reference as ground truth):
+                                 area of each ref segment outside its best
+                                 overlapping test segment, over the total */
+    double hamming_rf;        /* false-alarm rate: the same with test and
+                                 ref exchanged */
+    double cut_discrepancy;   /* mean distance along mesh edges between the
+                                 two cuts over the mean radius; NaN when
+                                 either labeling has no cut or a cut vertex
+                                 cannot reach the other cut */
+    double gce;               /* global consistency error (face counts) */
+    double lce;               /* local consistency error (face counts) */
+    uint32_t test_segments;   /* distinct labels among the kept triangles */
     uint32_t ref_segments;
 } mdc_seg_metrics;
 
-/* Compares `test` against `ref`. Fails with MDC_ERROR_EMPTY_MESH on a mesh
- * without triangles. */
+/* Compares `test` against `ref` (each mdc_mesh_input_face_count labels).
+ * out->struct_size must be set; fields beyond it are not written. Fails with
+ * MDC_ERROR_INVALID_ARGUMENT (a NULL pointer), MDC_ERROR_STRUCT_SIZE,
+ * MDC_ERROR_EMPTY_MESH (no kept triangles) or MDC_ERROR_OUT_OF_MEMORY
+ * (memory comes from the mesh's allocator); *out is written only on
+ * success. A mesh of zero total area gives NaN Hamming values. */
 MDC_API mdc_status mdc_seg_compare(const mdc_mesh *mesh, const uint32_t *test,
                                    const uint32_t *ref, mdc_seg_metrics *out,
                                    mdc_diag *diag);
 
-/* Compares `test` against each of ref_count references. per_ref (NULL, or
- * ref_count structs with struct_size set) receives each result and *mean
- * their mean (cut discrepancy: the mean over the references where it is
- * defined; NaN when it is defined for none). */
+/* Compares `test` against each of ref_count (>= 1) references, sharing the
+ * work that depends on the mesh and on `test` alone. per_ref (NULL, or an
+ * array of ref_count structs, each with struct_size set to the same value)
+ * receives each result, equal bit for bit to mdc_seg_compare's; *mean
+ * (NULL, or struct_size set) their mean: cut discrepancy is the mean over
+ * the references where it is defined (NaN when it is defined for none),
+ * ref_segments the rounded mean. At least one of per_ref and mean must be
+ * given. Errors as mdc_seg_compare; nothing is written on failure. */
 MDC_API mdc_status mdc_seg_compare_many(const mdc_mesh *mesh, const uint32_t *test,
                                         const uint32_t *const *refs,
                                         size_t ref_count,
