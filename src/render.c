@@ -1,0 +1,1218 @@
+/* Software renderer: z-buffered rasterization of raw triangle arrays into an
+ * RGBA8 image, with a label palette, overlay lines, outlines, view grids and
+ * supersampling.
+ *
+ * Based on:
+ *  - J. Pineda, "A Parallel Algorithm for Polygon Rasterization", SIGGRAPH
+ *    1988 (edge functions over a clamped bounding box).
+ *  - C. A. Burns, W. A. Hunt, "The Visibility Buffer: A Cache-Friendly
+ *    Approach to Deferred Shading", JCGT 2(2), 2013 (rasterize triangle ids,
+ *    shade each sample once).
+ *  - B. T. Phong, "Illumination for Computer Generated Pictures", CACM 18(6),
+ *    1975; J. F. Blinn, "Models of Light Reflection for Computer Synthesized
+ *    Pictures", SIGGRAPH 1977.
+ *  - B. Ottosson, "A perceptual color space for image processing" (OKLab),
+ *    2020, for a palette of evenly distinct colours.
+ *  - IEC 61966-2-1 (sRGB transfer function), so that shading happens in
+ *    linear light.
+ */
+#include "render.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define NONE_ID UINT32_MAX
+/* Samples per band buffer: bounds scratch memory (12 bytes a sample) for
+ * any image size and supersampling factor. */
+#define BAND_SAMPLES ((size_t)1 << 22)
+#define MAX_VIEWS 16u
+#define MAX_SUPERSAMPLE 8u
+#define MAX_LINE_WIDTH 256.0
+
+/* ---- palette ------------------------------------------------------------- */
+
+static double srgb_encode(double c)
+{
+    if (c <= 0.0031308) return 12.92 * c;
+    return 1.055 * pow(c, 1.0 / 2.4) - 0.055;
+}
+
+static double srgb_decode(double c)
+{
+    if (c <= 0.04045) return c / 12.92;
+    return pow((c + 0.055) / 1.055, 2.4);
+}
+
+/* OKLab to linear sRGB; returns 1 when the colour is inside the gamut. */
+static int oklab_to_linear(double L, double a, double b, double rgb[3])
+{
+    double l = L + 0.3963377774 * a + 0.2158037573 * b;
+    double m = L - 0.1055613458 * a - 0.0638541728 * b;
+    double s = L - 0.0894841775 * a - 1.2914855480 * b;
+    l = l * l * l;
+    m = m * m * m;
+    s = s * s * s;
+    rgb[0] = 4.0767416621 * l - 3.3077115913 * m + 0.2309699292 * s;
+    rgb[1] = -1.2684380046 * l + 2.6097574011 * m - 0.3413193965 * s;
+    rgb[2] = -0.0041960863 * l - 0.7034186147 * m + 1.7076147010 * s;
+    for (int k = 0; k < 3; ++k)
+        if (rgb[k] < -1e-9 || rgb[k] > 1.0 + 1e-9) return 0;
+    return 1;
+}
+
+void mdc__label_color(uint32_t label, unsigned char rgb[3])
+{
+    /* Golden-angle hue steps put any two consecutive labels about 138
+     * degrees apart and keep the first dozen hues spread out; three
+     * lightness levels separate the hues that do come close. Chroma is
+     * lowered only as far as the sRGB gamut needs, so that every colour is
+     * as vivid as its hue allows at that lightness. */
+    static const double lightness[3] = {0.74, 0.60, 0.82};
+    double hue, L, c_lo = 0.0, c_hi = 0.16, lin[3];
+    if (label == UINT32_MAX) {
+        rgb[0] = rgb[1] = rgb[2] = 160;
+        return;
+    }
+    hue = fmod(0.5 + (double)label * 2.39996322972865332, 6.283185307179586);
+    L = lightness[label % 3];
+    if (!oklab_to_linear(L, c_hi * cos(hue), c_hi * sin(hue), lin)) {
+        for (int it = 0; it < 24; ++it) {
+            double c = 0.5 * (c_lo + c_hi);
+            if (oklab_to_linear(L, c * cos(hue), c * sin(hue), lin))
+                c_lo = c;
+            else
+                c_hi = c;
+        }
+        (void)oklab_to_linear(L, c_lo * cos(hue), c_lo * sin(hue), lin);
+    }
+    for (int k = 0; k < 3; ++k) {
+        double v = srgb_encode(lin[k] < 0.0 ? 0.0 : lin[k] > 1.0 ? 1.0 : lin[k]);
+        rgb[k] = (unsigned char)(v * 255.0 + 0.5);
+    }
+}
+
+void mdc_render_label_color(uint32_t label, unsigned char rgb[3])
+{
+    if (rgb) mdc__label_color(label, rgb);
+}
+
+/* ---- label recolouring ---------------------------------------------------- */
+
+static int cmp_u32(const void *a, const void *b)
+{
+    uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
+    return (x > y) - (x < y);
+}
+
+static int cmp_u64(const void *a, const void *b)
+{
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return (x > y) - (x < y);
+}
+
+/* Index of v in the sorted array a[n] (v must be present). */
+static size_t find_u32(const uint32_t *a, size_t n, uint32_t v)
+{
+    size_t lo = 0, hi = n;
+    while (hi - lo > 1) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (a[mid] <= v)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+int mdc__recolor_labels(const mdc__alloc *al, const uint32_t *tri, size_t nf,
+                        const uint32_t *labels, uint32_t **out_labels)
+{
+    uint32_t *uniq = NULL, *out = NULL, *color = NULL, *adj_off = NULL;
+    uint64_t *slot_key = NULL, *pairs = NULL;
+    uint32_t *slot_lab = NULL, *stamp = NULL;
+    size_t nu = 0, npairs = 0, cap = 0, mask, nslots, ne;
+    int ok = 0;
+
+    uniq = (uint32_t *)mdc__malloc_array(al, nf, sizeof *uniq);
+    out = (uint32_t *)mdc__malloc_array(al, nf, sizeof *out);
+    if (!uniq || !out) goto done;
+    for (size_t f = 0; f < nf; ++f) uniq[f] = labels[f];
+    qsort(uniq, nf, sizeof *uniq, cmp_u32);
+    for (size_t f = 0; f < nf; ++f)
+        if (uniq[f] != UINT32_MAX && (nu == 0 || uniq[nu - 1] != uniq[f])) uniq[nu++] = uniq[f];
+
+    /* Edges to labels through an open-addressing table keyed by the sorted
+     * vertex pair; an edge seen again with another label joins the two. */
+    if (!mdc__mul_ok(nf, 3, &ne)) goto done;
+    nslots = 16;
+    while (nslots < 2 * ne) {
+        if (nslots > SIZE_MAX / 4) goto done;
+        nslots *= 2;
+    }
+    mask = nslots - 1;
+    slot_key = (uint64_t *)mdc__malloc_array(al, nslots, sizeof *slot_key);
+    slot_lab = (uint32_t *)mdc__malloc_array(al, nslots, sizeof *slot_lab);
+    if (!slot_key || !slot_lab) goto done;
+    for (size_t i = 0; i < nslots; ++i) slot_key[i] = UINT64_MAX;
+    for (size_t f = 0; f < nf; ++f) {
+        uint32_t lab = labels[f];
+        if (lab == UINT32_MAX) continue;
+        for (int k = 0; k < 3; ++k) {
+            uint32_t a = tri[3 * f + (size_t)k], b = tri[3 * f + (size_t)(k + 1) % 3];
+            uint64_t key;
+            size_t h;
+            if (a == b) continue;
+            key = a < b ? ((uint64_t)a << 32 | b) : ((uint64_t)b << 32 | a);
+            h = (size_t)mdc__hash64(key) & mask;
+            while (slot_key[h] != UINT64_MAX && slot_key[h] != key) h = (h + 1) & mask;
+            if (slot_key[h] == UINT64_MAX) {
+                slot_key[h] = key;
+                slot_lab[h] = lab;
+            } else if (slot_lab[h] != lab) {
+                uint64_t x = find_u32(uniq, nu, lab), y = find_u32(uniq, nu, slot_lab[h]);
+                if (npairs + 2 > cap) {
+                    size_t ncap = cap ? cap * 2 : 256;
+                    uint64_t *np = (uint64_t *)mdc__realloc_array(al, pairs, ncap, sizeof *np);
+                    if (!np) goto done;
+                    pairs = np;
+                    cap = ncap;
+                }
+                pairs[npairs++] = x << 32 | y;
+                pairs[npairs++] = y << 32 | x;
+            }
+        }
+    }
+    mdc__free(al, slot_key);
+    slot_key = NULL;
+    mdc__free(al, slot_lab);
+    slot_lab = NULL;
+    if (npairs) qsort(pairs, npairs, sizeof *pairs, cmp_u64);
+
+    adj_off = (uint32_t *)mdc__calloc_array(al, nu + 1, sizeof *adj_off);
+    color = (uint32_t *)mdc__malloc_array(al, nu, sizeof *color);
+    stamp = (uint32_t *)mdc__malloc_array(al, nu + 1, sizeof *stamp);
+    if (!adj_off || !color || !stamp) goto done;
+    for (size_t i = 0; i < npairs; ++i) adj_off[(pairs[i] >> 32) + 1]++;
+    for (size_t i = 0; i < nu; ++i) adj_off[i + 1] += adj_off[i];
+    for (size_t i = 0; i <= nu; ++i) stamp[i] = UINT32_MAX;
+    for (size_t u = 0; u < nu; ++u) {
+        uint32_t c = 0;
+        /* mark colours of already coloured neighbours; stamp[c] == u marks c */
+        for (size_t i = adj_off[u]; i < adj_off[u + 1]; ++i) {
+            uint32_t v = (uint32_t)(pairs[i] & 0xffffffffu);
+            if (v < u && color[v] <= nu) stamp[color[v]] = (uint32_t)u;
+        }
+        while (stamp[c] == (uint32_t)u) ++c;
+        color[u] = c;
+    }
+    for (size_t f = 0; f < nf; ++f)
+        out[f] = labels[f] == UINT32_MAX ? UINT32_MAX : color[find_u32(uniq, nu, labels[f])];
+    *out_labels = out;
+    out = NULL;
+    ok = 1;
+done:
+    mdc__free(al, uniq);
+    mdc__free(al, out);
+    mdc__free(al, color);
+    mdc__free(al, adj_off);
+    mdc__free(al, stamp);
+    mdc__free(al, slot_key);
+    mdc__free(al, slot_lab);
+    mdc__free(al, pairs);
+    return ok;
+}
+
+/* ---- images -------------------------------------------------------------- */
+
+static mdc_status check_size(uint32_t w, uint32_t h, mdc_diag *diag)
+{
+    if (w == 0 || h == 0)
+        return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT,
+                                "image size %ux%u has a zero side", (unsigned)w, (unsigned)h);
+    if (w > MDC_IMAGE_MAX_SIDE || h > MDC_IMAGE_MAX_SIDE)
+        return mdc__fail_simple(diag, MDC_ERROR_LIMIT_EXCEEDED,
+                                "image size %ux%u is above the limit %u", (unsigned)w,
+                                (unsigned)h, MDC_IMAGE_MAX_SIDE);
+    return MDC_OK;
+}
+
+mdc_status mdc_image_create(uint32_t width, uint32_t height, const unsigned char *rgba,
+                            const mdc_allocator *allocator, mdc_image *out,
+                            mdc_diag *diag)
+{
+    mdc__alloc al;
+    mdc_status st;
+    unsigned char *px;
+    size_t stride, bytes;
+    if (!out) return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT, "out is NULL");
+    if (!mdc__alloc_init(&al, allocator))
+        return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT,
+                                "allocator lacks one of its functions");
+    if ((st = check_size(width, height, diag)) != MDC_OK) return st;
+    stride = (size_t)width * 4;
+    if (!mdc__mul_ok(stride, height, &bytes) ||
+        !(px = (unsigned char *)mdc__malloc(&al, bytes)))
+        return mdc__fail_simple(diag, MDC_ERROR_OUT_OF_MEMORY, "no memory for a %ux%u image",
+                                (unsigned)width, (unsigned)height);
+    for (size_t i = 0; i < bytes; i += 4) {
+        px[i + 0] = rgba ? rgba[0] : 0;
+        px[i + 1] = rgba ? rgba[1] : 0;
+        px[i + 2] = rgba ? rgba[2] : 0;
+        px[i + 3] = rgba ? rgba[3] : 0;
+    }
+    out->width = width;
+    out->height = height;
+    out->stride = stride;
+    out->pixels = px;
+    out->allocator = al.a;
+    mdc__diag_ok(diag);
+    return MDC_OK;
+}
+
+void mdc_image_free(mdc_image *image)
+{
+    if (!image) return;
+    if (image->pixels && image->allocator.free_fn)
+        image->allocator.free_fn(image->allocator.user, image->pixels);
+    memset(image, 0, sizeof *image);
+}
+
+/* ---- parameters ------------------------------------------------------------ */
+
+static void set4(unsigned char *d, int r, int g, int b, int a)
+{
+    d[0] = (unsigned char)r;
+    d[1] = (unsigned char)g;
+    d[2] = (unsigned char)b;
+    d[3] = (unsigned char)a;
+}
+
+void mdc_render_params_init(mdc_render_params *p, size_t struct_size)
+{
+    mdc_render_params d;
+    memset(&d, 0, sizeof d);
+    d.struct_size = sizeof d;
+    d.width = 800;
+    d.height = 600;
+    d.base_rgb[0] = 200;
+    d.base_rgb[1] = 200;
+    d.base_rgb[2] = 205;
+    set4(d.background, 255, 255, 255, 255);
+    d.shading = MDC_SHADING_SMOOTH;
+    set4(d.outline_rgba, 30, 30, 30, 255);
+    set4(d.wire_rgba, 40, 40, 40, 110);
+    d.wire_width = 0.75;
+    d.auto_view = 1;
+    d.azimuth = 30.0;
+    d.elevation = 20.0;
+    d.up_axis = 1;
+    d.projection = MDC_PROJECTION_ORTHOGRAPHIC;
+    d.fov_degrees = 30.0;
+    d.margin = 0.04;
+    d.zoom = 1.0;
+    d.views = 1;
+    d.supersample = 1;
+    set4(d.line_style[0].rgba, 215, 25, 28, 255);
+    d.line_style[0].width = 2.5;
+    d.line_style[0].dash = 0.0;
+    set4(d.line_style[1].rgba, 30, 90, 220, 255);
+    d.line_style[1].width = 1.25;
+    d.line_style[1].dash = 4.0;
+    d.line_depth = MDC_LINES_DEPTH_TEST;
+    d.line_depth_bias = 0.005;
+    d.xray_alpha = 0.3;
+    if (!p) return;
+    if (struct_size > sizeof d) struct_size = sizeof d;
+    memcpy(p, &d, struct_size);
+    if (struct_size >= sizeof(size_t)) p->struct_size = struct_size;
+}
+
+static int finite_in(double v, double lo, double hi) { return v >= lo && v <= hi; }
+
+static mdc_status check_params(const mdc_render_params *p, mdc_diag *diag)
+{
+    mdc_status st = check_size(p->width, p->height, diag);
+    if (st != MDC_OK) return st;
+#define BAD_(cond, ...) \
+    if (cond) return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT, __VA_ARGS__)
+    BAD_(p->face_rgb && p->face_labels, "give face_rgb or face_labels, not both");
+    BAD_(p->views < 1 || p->views > MAX_VIEWS, "views is %u; 1 to %u", (unsigned)p->views,
+         MAX_VIEWS);
+    BAD_(p->supersample < 1 || p->supersample > MAX_SUPERSAMPLE, "supersample is %u; 1 to %u",
+         (unsigned)p->supersample, MAX_SUPERSAMPLE);
+    BAD_(p->shading != MDC_SHADING_SMOOTH && p->shading != MDC_SHADING_FLAT &&
+             p->shading != MDC_SHADING_NONE,
+         "unknown shading %d", (int)p->shading);
+    BAD_(p->projection != MDC_PROJECTION_ORTHOGRAPHIC &&
+             p->projection != MDC_PROJECTION_PERSPECTIVE,
+         "unknown projection %d", (int)p->projection);
+    BAD_(p->line_depth != MDC_LINES_DEPTH_TEST && p->line_depth != MDC_LINES_XRAY &&
+             p->line_depth != MDC_LINES_ON_TOP,
+         "unknown line_depth %d", (int)p->line_depth);
+    BAD_(p->up_axis < 0 || p->up_axis > 2, "up_axis is %d; 0, 1 or 2", p->up_axis);
+    BAD_(!p->auto_view && (!finite_in(p->azimuth, -1e6, 1e6) || !finite_in(p->elevation, -90, 90)),
+         "azimuth must be finite and elevation in [-90, 90]");
+    BAD_(!finite_in(p->fov_degrees, 1.0, 170.0), "fov_degrees must be in [1, 170]");
+    BAD_(!finite_in(p->margin, 0.0, 0.45), "margin must be in [0, 0.45]");
+    BAD_(!finite_in(p->zoom, 1e-6, 1e6), "zoom must be in [1e-6, 1e6]");
+    BAD_(!finite_in(p->wire_width, 0.0, MAX_LINE_WIDTH), "wire_width must be in [0, 256]");
+    BAD_(!finite_in(p->line_depth_bias, 0.0, 1.0), "line_depth_bias must be in [0, 1]");
+    BAD_(!finite_in(p->xray_alpha, 0.0, 1.0), "xray_alpha must be in [0, 1]");
+    for (int s = 0; s < 2; ++s)
+        BAD_(!finite_in(p->line_style[s].width, 0.0, MAX_LINE_WIDTH) ||
+                 !finite_in(p->line_style[s].dash, 0.0, 1e6),
+             "line_style[%d]: width must be in [0, 256] and dash in [0, 1e6]", s);
+    BAD_(p->line_segment_count && (!p->line_segments || !p->line_points),
+         "line_segments or line_points is NULL");
+#undef BAD_
+    return MDC_OK;
+}
+
+/* ---- the renderer ---------------------------------------------------------- */
+
+typedef struct view {
+    double right[3], up[3], back[3]; /* camera basis in world coordinates */
+    int persp;
+    double eye;                      /* perspective: eye distance from the centre */
+    double scale, cx, cy;            /* screen = centre of viewport + scale * (p - c) */
+    int vx0, vy0, vx1, vy1;          /* viewport in samples */
+    double dist_lo, dist_hi;         /* range of eye distances of the scene */
+} view;
+
+typedef struct ctx {
+    const mdc_render_params *p;
+    mdc__alloc al;
+    const double *pos;
+    size_t nv;
+    const uint32_t *tri;
+    size_t nf;
+    int k;                     /* supersampling factor */
+    uint32_t sw, sh;           /* image size in samples */
+    double center[3], norm;    /* q = (p - center) * norm, q within [-1, 1] */
+    unsigned char *vok;        /* nv: finite and used by a triangle */
+    double *scr;               /* nv * 3: screen x, y (samples), depth key */
+    double *vnormal;           /* nv * 3 (smooth shading) */
+    uint32_t *palette_index;   /* nf: recoloured labels, or NULL */
+    unsigned char *face_color; /* nf * 3 when faces are coloured, or NULL */
+    int line_ok;               /* any finite line point */
+    /* band buffers */
+    int bx0, by0, bw, bh;      /* band rectangle in samples */
+    float *z;
+    uint32_t *id;
+    unsigned char *rgba;       /* 4 per sample */
+    float lin_of_srgb[256];
+    unsigned char srgb_of_lin[4097];
+    double light[3], half[3];
+} ctx;
+
+static void to_norm(const ctx *c, const double *p, double *q)
+{
+    q[0] = (p[0] - c->center[0]) * c->norm;
+    q[1] = (p[1] - c->center[1]) * c->norm;
+    q[2] = (p[2] - c->center[2]) * c->norm;
+}
+
+static double dot3(const double *a, const double *b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static int is_finite3(const double *p)
+{
+    return isfinite(p[0]) && isfinite(p[1]) && isfinite(p[2]);
+}
+
+/* View-space coordinates of a normalized point: x right, y up, and the
+ * distance from the eye along the view direction. */
+static void view_coords(const view *v, const double *q, double *x, double *y, double *dist)
+{
+    double vz = dot3(v->back, q);
+    *x = dot3(v->right, q);
+    *y = dot3(v->up, q);
+    if (v->persp) {
+        double d = v->eye - vz;
+        *dist = d;
+        *x /= d;
+        *y /= d;
+    } else {
+        *dist = -vz;
+    }
+}
+
+/* The depth key stored in the z-buffer: smaller is nearer, and affine in
+ * screen space so that it interpolates linearly across a triangle. */
+static double depth_key(const view *v, double dist) { return v->persp ? -1.0 / dist : dist; }
+static double key_dist(const view *v, double key) { return v->persp ? -1.0 / key : key; }
+
+static void setup_basis(view *v, int up_axis, double az_deg, double el_deg)
+{
+    double r[3] = {0, 0, 0}, u[3] = {0, 0, 0}, f[3];
+    double az = az_deg * (3.14159265358979323846 / 180.0);
+    double el = el_deg * (3.14159265358979323846 / 180.0);
+    double ca = cos(az), sa = sin(az), ce = cos(el), se = sin(el);
+    u[up_axis] = 1.0;
+    r[up_axis == 0 ? 1 : 0] = 1.0;
+    /* f = r x u completes a right-handed frame (r, u, f) */
+    f[0] = r[1] * u[2] - r[2] * u[1];
+    f[1] = r[2] * u[0] - r[0] * u[2];
+    f[2] = r[0] * u[1] - r[1] * u[0];
+    for (int i = 0; i < 3; ++i) {
+        double h = sa * r[i] + ca * f[i]; /* horizontal direction to the eye */
+        double rt = ca * r[i] - sa * f[i];
+        v->back[i] = ce * h + se * u[i];
+        v->right[i] = rt;
+        v->up[i] = -se * h + ce * u[i];
+    }
+}
+
+/* Chooses the view for one cell of the grid, fits the scene into its
+ * viewport and computes the screen position of every usable vertex. */
+static void setup_view(ctx *c, view *v, uint32_t index, const double *ext)
+{
+    const mdc_render_params *p = c->p;
+    uint32_t n = p->views, cols = 1, rows, col, row;
+    double az = p->azimuth, el = p->elevation;
+    double xlo = DBL_MAX, xhi = -DBL_MAX, ylo = DBL_MAX, yhi = -DBL_MAX;
+    double dlo = DBL_MAX, dhi = -DBL_MAX, xr, yr, m, vw, vh, s;
+    while (cols * cols < n) ++cols;
+    rows = (n + cols - 1) / cols;
+    col = index % cols;
+    row = index / cols;
+    v->vx0 = (int)(p->width * col / cols) * c->k;
+    v->vx1 = (int)(p->width * (col + 1) / cols) * c->k;
+    v->vy0 = (int)(p->height * row / rows) * c->k;
+    v->vy1 = (int)(p->height * (row + 1) / rows) * c->k;
+
+    if (p->auto_view) {
+        /* look at the side with the larger silhouette, 30 degrees off it */
+        int ri = p->up_axis == 0 ? 1 : 0, fi = 3 - p->up_axis - ri;
+        az = ext[ri] >= ext[fi] ? 30.0 : 60.0;
+        el = 20.0;
+    }
+    az += 360.0 * index / n;
+    setup_basis(v, p->up_axis, az, el);
+    v->persp = p->projection == MDC_PROJECTION_PERSPECTIVE;
+    /* normalized points lie in the unit cube: radius sqrt(3) at most */
+    v->eye = 1.7320508075688772 / sin(0.5 * p->fov_degrees * (3.14159265358979323846 / 180.0)) +
+             1e-3;
+
+    for (size_t i = 0; i < c->nv; ++i) {
+        double q[3], x, y, d;
+        if (!c->vok[i]) continue;
+        to_norm(c, c->pos + 3 * i, q);
+        view_coords(v, q, &x, &y, &d);
+        c->scr[3 * i] = x;
+        c->scr[3 * i + 1] = y;
+        c->scr[3 * i + 2] = d;
+        if (x < xlo) xlo = x;
+        if (x > xhi) xhi = x;
+        if (y < ylo) ylo = y;
+        if (y > yhi) yhi = y;
+        if (d < dlo) dlo = d;
+        if (d > dhi) dhi = d;
+    }
+    for (size_t i = 0; i < p->line_point_count; ++i) {
+        double q[3], x, y, d;
+        if (!is_finite3(p->line_points + 3 * i)) continue;
+        to_norm(c, p->line_points + 3 * i, q);
+        view_coords(v, q, &x, &y, &d);
+        if (x < xlo) xlo = x;
+        if (x > xhi) xhi = x;
+        if (y < ylo) ylo = y;
+        if (y > yhi) yhi = y;
+        if (d < dlo) dlo = d;
+        if (d > dhi) dhi = d;
+    }
+    if (xlo > xhi) xlo = xhi = ylo = yhi = dlo = dhi = 0.0;
+    v->dist_lo = dlo;
+    v->dist_hi = dhi;
+    vw = v->vx1 - v->vx0;
+    vh = v->vy1 - v->vy0;
+    m = p->margin * (vw < vh ? vw : vh);
+    xr = xhi - xlo;
+    yr = yhi - ylo;
+    if (xr > 0 && yr > 0) {
+        double sx = (vw - 2 * m) / xr, sy = (vh - 2 * m) / yr;
+        s = sx < sy ? sx : sy;
+    } else if (xr > 0) {
+        s = (vw - 2 * m) / xr;
+    } else if (yr > 0) {
+        s = (vh - 2 * m) / yr;
+    } else {
+        s = 1.0;
+    }
+    if (!(s > 0)) s = 1.0;
+    v->scale = s * p->zoom;
+    v->cx = 0.5 * xlo + 0.5 * xhi;
+    v->cy = 0.5 * ylo + 0.5 * yhi;
+    for (size_t i = 0; i < c->nv; ++i) {
+        if (!c->vok[i]) continue;
+        c->scr[3 * i] = v->vx0 + 0.5 * vw + v->scale * (c->scr[3 * i] - v->cx);
+        c->scr[3 * i + 1] = v->vy0 + 0.5 * vh - v->scale * (c->scr[3 * i + 1] - v->cy);
+        c->scr[3 * i + 2] = depth_key(v, c->scr[3 * i + 2]);
+    }
+}
+
+static void project_point(const ctx *c, const view *v, const double *p, double *out)
+{
+    double q[3], x, y, d;
+    to_norm(c, p, q);
+    view_coords(v, q, &x, &y, &d);
+    out[0] = v->vx0 + 0.5 * (v->vx1 - v->vx0) + v->scale * (x - v->cx);
+    out[1] = v->vy0 + 0.5 * (v->vy1 - v->vy0) - v->scale * (y - v->cy);
+    out[2] = depth_key(v, d);
+}
+
+/* Clamps [lo, hi] (real sample coordinates of a span, inclusive centres)
+ * to integer sample indices within [a, b); returns 0 when empty. Works in
+ * doubles and converts only values known to be in range, so that huge or
+ * non-finite coordinates cannot overflow. */
+static int clamp_span(double lo, double hi, int a, int b, int *i0, int *i1)
+{
+    double f0, f1;
+    if (!(lo <= hi)) return 0;
+    f0 = ceil(lo - 0.5);
+    f1 = floor(hi - 0.5);
+    if (!(f0 < (double)b) || !(f1 >= (double)a)) return 0;
+    if (f0 < (double)a) f0 = (double)a;
+    if (f1 > (double)(b - 1)) f1 = (double)(b - 1);
+    if (f0 > f1) return 0;
+    *i0 = (int)f0;
+    *i1 = (int)f1;
+    return 1;
+}
+
+static double min3(double a, double b, double c) { return a < b ? (a < c ? a : c) : (b < c ? b : c); }
+static double max3(double a, double b, double c) { return a > b ? (a > c ? a : c) : (b > c ? b : c); }
+
+/* Writes triangle `id` into the band's depth and id buffers where it is
+ * nearer than what is there. */
+static void raster_triangle(ctx *c, const double *a, const double *b, const double *d,
+                            uint32_t id, int cull)
+{
+    double area, inv, ax, ay, bx, by, dx, dy;
+    int x0, x1, y0, y1;
+    double e1x, e1y, e2x, e2y, za, zb, zd;
+    ax = a[0]; ay = a[1]; bx = b[0]; by = b[1]; dx = d[0]; dy = d[1];
+    area = (bx - ax) * (dy - ay) - (by - ay) * (dx - ax);
+    /* zero, NaN and infinite areas draw nothing */
+    if (!(fabs(area) > 0.0) || !(fabs(area) < DBL_MAX)) return;
+    /* y points down, so a triangle counter-clockwise toward the eye has a
+     * negative area here */
+    if (cull && area > 0.0) return;
+    if (!clamp_span(min3(ax, bx, dx), max3(ax, bx, dx), c->bx0, c->bx0 + c->bw, &x0, &x1))
+        return;
+    if (!clamp_span(min3(ay, by, dy), max3(ay, by, dy), c->by0, c->by0 + c->bh, &y0, &y1))
+        return;
+    za = a[2]; zb = b[2]; zd = d[2];
+    if (!isfinite(za) || !isfinite(zb) || !isfinite(zd)) return;
+    inv = 1.0 / area;
+    /* barycentric weights of corners b and d are affine in the sample
+     * position; these are their derivatives */
+    e1x = (dy - ay) * inv;
+    e1y = -(dx - ax) * inv;
+    e2x = -(by - ay) * inv;
+    e2y = (bx - ax) * inv;
+    for (int y = y0; y <= y1; ++y) {
+        double py = y + 0.5 - ay, px0 = x0 + 0.5 - ax;
+        double wb = e1x * px0 + e1y * py, wd = e2x * px0 + e2y * py;
+        float *zrow = c->z + (size_t)(y - c->by0) * (size_t)c->bw;
+        uint32_t *irow = c->id + (size_t)(y - c->by0) * (size_t)c->bw;
+        for (int x = x0 - c->bx0; x <= x1 - c->bx0; ++x, wb += e1x, wd += e2x) {
+            /* a small negative slack closes hairline cracks between
+             * neighbours without visibly growing triangles */
+            if (wb >= -1e-9 && wd >= -1e-9 && wb + wd <= 1.0 + 1e-9) {
+                float z = (float)(za + wb * (zb - za) + wd * (zd - za));
+                if (z < zrow[x]) {
+                    zrow[x] = z;
+                    irow[x] = id;
+                }
+            }
+        }
+    }
+}
+
+/* ---- shading ----------------------------------------------------------------- */
+
+static const unsigned char *face_rgb(const ctx *c, uint32_t t)
+{
+    if (c->p->face_rgb) return c->p->face_rgb + 3 * (size_t)t;
+    if (c->face_color) return c->face_color + 3 * (size_t)t;
+    return c->p->base_rgb;
+}
+
+static unsigned char lin_to_srgb8(const ctx *c, double v)
+{
+    if (!(v > 0.0)) return 0;
+    if (v >= 1.0) return 255;
+    return c->srgb_of_lin[(int)(v * 4096.0 + 0.5)];
+}
+
+static void blend(unsigned char *dst, const unsigned char *rgb, double alpha)
+{
+    for (int k = 0; k < 3; ++k) {
+        double v = dst[k] + (rgb[k] - dst[k]) * alpha;
+        dst[k] = (unsigned char)(v + 0.5);
+    }
+}
+
+static void cross_of(const ctx *c, uint32_t t, double *n)
+{
+    double q0[3], q1[3], q2[3], e1[3], e2[3];
+    const uint32_t *f = c->tri + 3 * (size_t)t;
+    to_norm(c, c->pos + 3 * (size_t)f[0], q0);
+    to_norm(c, c->pos + 3 * (size_t)f[1], q1);
+    to_norm(c, c->pos + 3 * (size_t)f[2], q2);
+    for (int k = 0; k < 3; ++k) {
+        e1[k] = q1[k] - q0[k];
+        e2[k] = q2[k] - q0[k];
+    }
+    n[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    n[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    n[2] = e1[0] * e2[1] - e1[1] * e2[0];
+}
+
+static int normalize3(double *n)
+{
+    double l = sqrt(dot3(n, n));
+    if (!(l > 0.0) || !isfinite(l)) return 0;
+    n[0] /= l;
+    n[1] /= l;
+    n[2] /= l;
+    return 1;
+}
+
+/* Distance in samples from (x, y) to the line through a and b. */
+static double edge_distance(const double *a, const double *b, double x, double y)
+{
+    double ex = b[0] - a[0], ey = b[1] - a[1], l = sqrt(ex * ex + ey * ey);
+    if (!(l > 0.0)) return DBL_MAX;
+    return fabs(ex * (y - a[1]) - ey * (x - a[0])) / l;
+}
+
+/* Colour of one covered sample. */
+static void shade_sample(const ctx *c, const view *v, uint32_t t, int x, int y,
+                         unsigned char *out)
+{
+    const mdc_render_params *p = c->p;
+    const uint32_t *f = c->tri + 3 * (size_t)t;
+    const double *s0 = c->scr + 3 * (size_t)f[0], *s1 = c->scr + 3 * (size_t)f[1],
+                 *s2 = c->scr + 3 * (size_t)f[2];
+    const unsigned char *rgb = face_rgb(c, t);
+    double sx = x + 0.5, sy = y + 0.5;
+    double area = (s1[0] - s0[0]) * (s2[1] - s0[1]) - (s1[1] - s0[1]) * (s2[0] - s0[0]);
+    double sign = area > 0.0 ? -1.0 : 1.0; /* turn back faces toward the eye */
+    double nw[3], n[3], lit[3];
+
+    if (p->shading == MDC_SHADING_NONE) {
+        out[0] = rgb[0];
+        out[1] = rgb[1];
+        out[2] = rgb[2];
+    } else {
+        double nd, diff, spec, amb = 0.22, kd = 0.78;
+        cross_of(c, t, nw);
+        if (!normalize3(nw)) nw[0] = nw[1] = 0.0, nw[2] = 1.0;
+        if (p->shading == MDC_SHADING_SMOOTH && c->vnormal) {
+            double wb = ((sx - s0[0]) * (s2[1] - s0[1]) - (sy - s0[1]) * (s2[0] - s0[0])) / area;
+            double wd = ((s1[0] - s0[0]) * (sy - s0[1]) - (s1[1] - s0[1]) * (sx - s0[0])) / area;
+            double w[3], ns[3] = {0, 0, 0}, sum;
+            w[0] = 1.0 - wb - wd;
+            w[1] = wb;
+            w[2] = wd;
+            if (v->persp) { /* perspective-correct: weight by 1 / distance */
+                w[0] /= key_dist(v, s0[2]);
+                w[1] /= key_dist(v, s1[2]);
+                w[2] /= key_dist(v, s2[2]);
+            }
+            sum = w[0] + w[1] + w[2];
+            for (int i = 0; i < 3; ++i)
+                for (int k = 0; k < 3; ++k) ns[k] += w[i] / sum * c->vnormal[3 * (size_t)f[i] + (size_t)k];
+            /* where neighbours disagree on orientation the vertex normal
+             * can point away from the face: keep the face's own */
+            if (normalize3(ns) && dot3(ns, nw) > 0.2) {
+                nw[0] = ns[0];
+                nw[1] = ns[1];
+                nw[2] = ns[2];
+            }
+        }
+        n[0] = sign * dot3(v->right, nw);
+        n[1] = sign * dot3(v->up, nw);
+        n[2] = sign * dot3(v->back, nw);
+        nd = dot3(n, c->light);
+        diff = 0.55 * (nd > 0.0 ? nd : 0.0) + 0.45 * (n[2] > 0.0 ? n[2] : 0.0);
+        nd = dot3(n, c->half);
+        spec = nd > 0.0 ? nd : 0.0;
+        spec *= spec;  /* ^2 */
+        spec *= spec;  /* ^4 */
+        spec *= spec;  /* ^8 */
+        spec *= spec;  /* ^16 */
+        spec *= spec;  /* ^32 */
+        spec *= 0.10;
+        for (int k = 0; k < 3; ++k) {
+            lit[k] = c->lin_of_srgb[rgb[k]] * (amb + kd * diff) + spec;
+            out[k] = lin_to_srgb8(c, lit[k]);
+        }
+    }
+    out[3] = 255;
+
+    if (p->wireframe && p->wire_rgba[3]) {
+        double hw = 0.5 * p->wire_width * c->k, dmin, a;
+        dmin = edge_distance(s0, s1, sx, sy);
+        a = edge_distance(s1, s2, sx, sy);
+        if (a < dmin) dmin = a;
+        a = edge_distance(s2, s0, sx, sy);
+        if (a < dmin) dmin = a;
+        a = hw + 0.5 - dmin;
+        if (a > 0.0) blend(out, p->wire_rgba, (a > 1.0 ? 1.0 : a) * p->wire_rgba[3] / 255.0);
+    }
+}
+
+static uint32_t color_key(const ctx *c, uint32_t t)
+{
+    const unsigned char *rgb = face_rgb(c, t);
+    return (uint32_t)rgb[0] << 16 | (uint32_t)rgb[1] << 8 | rgb[2];
+}
+
+/* Whether the sample at buffer index i lies on an outline: next to the
+ * background, in front of a depth jump, or (with face colours) next to
+ * another colour. */
+static int on_outline(const ctx *c, const view *v, int bx, int by, int rs, int rb,
+                      double jump)
+{
+    static const int dir[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    size_t i = (size_t)by * (size_t)c->bw + (size_t)bx;
+    uint32_t t = c->id[i], key = 0;
+    int colored = c->p->face_rgb || c->face_color;
+    int rmax = rs > rb ? rs : rb;
+    double dist = key_dist(v, c->z[i]);
+    if (colored) key = color_key(c, t);
+    for (int r = 1; r <= rmax; ++r)
+        for (int d = 0; d < 4; ++d) {
+            int nx = bx + dir[d][0] * r, ny = by + dir[d][1] * r;
+            size_t j;
+            uint32_t u;
+            if (nx < 0 || ny < 0 || nx >= c->bw || ny >= c->bh) continue;
+            j = (size_t)ny * (size_t)c->bw + (size_t)nx;
+            u = c->id[j];
+            if (r <= rs) {
+                if (u == NONE_ID) return 1;
+                if (key_dist(v, c->z[j]) - dist > jump) return 1;
+            }
+            if (r <= rb && colored && u != NONE_ID && u != t && color_key(c, u) != key)
+                return 1;
+        }
+    return 0;
+}
+
+static void shade_band(ctx *c, const view *v)
+{
+    const mdc_render_params *p = c->p;
+    int rs = 0, rb = 0;
+    double jump = 0.04 * (v->dist_hi - v->dist_lo);
+    if (p->outlines) {
+        rs = (int)(0.9 * c->k + 0.5);
+        rb = (int)(0.35 * c->k + 0.5);
+        if (rs < 1) rs = 1;
+        if (rb < 1) rb = 1;
+    }
+    for (int by = 0; by < c->bh; ++by)
+        for (int bx = 0; bx < c->bw; ++bx) {
+            size_t i = (size_t)by * (size_t)c->bw + (size_t)bx;
+            unsigned char *o = c->rgba + 4 * i;
+            uint32_t t = c->id[i];
+            if (t == NONE_ID) {
+                memcpy(o, p->background, 4);
+                continue;
+            }
+            shade_sample(c, v, t, c->bx0 + bx, c->by0 + by, o);
+            if (p->outlines && p->outline_rgba[3] && on_outline(c, v, bx, by, rs, rb, jump))
+                blend(o, p->outline_rgba, p->outline_rgba[3] / 255.0);
+        }
+}
+
+/* ---- overlay lines ---------------------------------------------------------- */
+
+static void draw_segment(ctx *c, const view *v, const double *a, const double *b,
+                         const mdc_render_line_style *st, double bias)
+{
+    const mdc_render_params *p = c->p;
+    double hw = 0.5 * st->width * c->k, reach = hw + 1.0;
+    double dx = b[0] - a[0], dy = b[1] - a[1], len2 = dx * dx + dy * dy, len = sqrt(len2);
+    double nx = 0.0, ny = 0.0, dash = st->dash * c->k;
+    double alpha0 = st->rgba[3] / 255.0;
+    int y0, y1;
+    if (!(hw > 0.0) || !(len < 1e9)) return; /* off any sane screen */
+    if (len > 0.0) {
+        nx = -dy / len;
+        ny = dx / len;
+    }
+    if (!clamp_span((a[1] < b[1] ? a[1] : b[1]) - reach, (a[1] > b[1] ? a[1] : b[1]) + reach,
+                    c->by0, c->by0 + c->bh, &y0, &y1))
+        return;
+    for (int y = y0; y <= y1; ++y) {
+        double yc = y + 0.5, lo, hi;
+        int x0, x1;
+        lo = (a[0] < b[0] ? a[0] : b[0]) - reach;
+        hi = (a[0] > b[0] ? a[0] : b[0]) + reach;
+        if (fabs(nx) > 1e-12) {
+            /* the strip |n . (s - a)| <= reach crosses this row in an interval */
+            double u0 = (-reach - ny * (yc - a[1])) / nx + a[0];
+            double u1 = (reach - ny * (yc - a[1])) / nx + a[0];
+            if (u0 > u1) {
+                double tmp = u0;
+                u0 = u1;
+                u1 = tmp;
+            }
+            if (u0 > lo) lo = u0;
+            if (u1 < hi) hi = u1;
+        }
+        if (!clamp_span(lo, hi, c->bx0, c->bx0 + c->bw, &x0, &x1)) continue;
+        for (int x = x0; x <= x1; ++x) {
+            double xc = x + 0.5, u = 0.0, px, py, dist, cover, alpha, key;
+            size_t i = (size_t)(y - c->by0) * (size_t)c->bw + (size_t)(x - c->bx0);
+            int hidden = 0;
+            if (len2 > 0.0) {
+                u = ((xc - a[0]) * dx + (yc - a[1]) * dy) / len2;
+                if (u < 0.0) u = 0.0;
+                if (u > 1.0) u = 1.0;
+            }
+            px = a[0] + u * dx - xc;
+            py = a[1] + u * dy - yc;
+            dist = sqrt(px * px + py * py);
+            cover = hw + 0.5 - dist;
+            if (cover <= 0.0) continue;
+            if (cover > 1.0) cover = 1.0;
+            if (dash > 0.0 && fmod(u * len, 2.0 * dash) >= dash) continue;
+            key = a[2] + u * (b[2] - a[2]);
+            if (p->line_depth != MDC_LINES_ON_TOP && c->id[i] != NONE_ID &&
+                key_dist(v, key) - bias > key_dist(v, c->z[i]))
+                hidden = 1;
+            if (hidden && p->line_depth == MDC_LINES_DEPTH_TEST) continue;
+            alpha = alpha0 * cover * (hidden ? p->xray_alpha : 1.0);
+            if (alpha > 0.0) blend(c->rgba + 4 * i, st->rgba, alpha);
+            if (c->rgba[4 * i + 3] < 255) {
+                double na = c->rgba[4 * i + 3] + (255 - c->rgba[4 * i + 3]) * alpha;
+                c->rgba[4 * i + 3] = (unsigned char)(na + 0.5);
+            }
+        }
+    }
+}
+
+static void draw_lines(ctx *c, const view *v)
+{
+    const mdc_render_params *p = c->p;
+    double bias = p->line_depth_bias * (v->dist_hi - v->dist_lo);
+    /* virtual (style 1) first, so the skeletal lines stay on top */
+    for (int pass = 1; pass >= 0; --pass)
+        for (size_t s = 0; s < p->line_segment_count; ++s) {
+            int kind = p->line_kinds ? (p->line_kinds[s] ? 1 : 0) : 0;
+            uint32_t ia = p->line_segments[2 * s], ib = p->line_segments[2 * s + 1];
+            double a[3], b[3];
+            if (kind != pass) continue;
+            if (ia >= p->line_point_count || ib >= p->line_point_count) continue;
+            if (!is_finite3(p->line_points + 3 * (size_t)ia) ||
+                !is_finite3(p->line_points + 3 * (size_t)ib))
+                continue;
+            project_point(c, v, p->line_points + 3 * (size_t)ia, a);
+            project_point(c, v, p->line_points + 3 * (size_t)ib, b);
+            if (!is_finite3(a) || !is_finite3(b)) continue;
+            draw_segment(c, v, a, b, &p->line_style[kind], bias);
+        }
+}
+
+/* ---- driver ------------------------------------------------------------------ */
+
+/* Averages each k x k block of the band rows [sy0, sy1) (samples, multiples
+ * of k) into the output, weighting colour by alpha so that edges against a
+ * transparent background do not darken. */
+static void downsample(const ctx *c, int sy0, int sy1, unsigned char *pixels, size_t stride)
+{
+    int k = c->k, kk = k * k;
+    for (int sy = sy0; sy < sy1; sy += k) {
+        unsigned char *row = pixels + (size_t)(sy / k) * stride;
+        for (int sx = c->bx0; sx < c->bx0 + c->bw; sx += k) {
+            unsigned sum[4] = {0, 0, 0, 0};
+            unsigned char *o = row + 4 * (size_t)(sx / k);
+            for (int j = 0; j < k; ++j) {
+                const unsigned char *s =
+                    c->rgba + 4 * ((size_t)(sy + j - c->by0) * (size_t)c->bw + (size_t)(sx - c->bx0));
+                for (int i = 0; i < k; ++i, s += 4) {
+                    sum[0] += (unsigned)s[0] * s[3];
+                    sum[1] += (unsigned)s[1] * s[3];
+                    sum[2] += (unsigned)s[2] * s[3];
+                    sum[3] += s[3];
+                }
+            }
+            if (sum[3] == 0) {
+                memcpy(o, c->p->background, 3);
+                o[3] = 0;
+            } else {
+                for (int q = 0; q < 3; ++q) o[q] = (unsigned char)((sum[q] + sum[3] / 2) / sum[3]);
+                o[3] = (unsigned char)((sum[3] + (unsigned)kk / 2) / (unsigned)kk);
+            }
+        }
+    }
+}
+
+static void ctx_free(ctx *c)
+{
+    mdc__free(&c->al, c->vok);
+    mdc__free(&c->al, c->scr);
+    mdc__free(&c->al, c->vnormal);
+    mdc__free(&c->al, c->palette_index);
+    mdc__free(&c->al, c->face_color);
+    mdc__free(&c->al, c->z);
+    mdc__free(&c->al, c->id);
+    mdc__free(&c->al, c->rgba);
+}
+
+static void bbox_add(double *lo, double *hi, const double *q)
+{
+    for (int k = 0; k < 3; ++k) {
+        if (q[k] < lo[k]) lo[k] = q[k];
+        if (q[k] > hi[k]) hi[k] = q[k];
+    }
+}
+
+static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_diag *diag)
+{
+    const mdc_render_params *p = c->p;
+    double lo[3] = {DBL_MAX, DBL_MAX, DBL_MAX}, hi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
+    double half = 0.0, ext[3];
+    size_t n3, max_band_w = 0, band_cap;
+    int any = 0, halo;
+
+    c->k = (int)p->supersample;
+    c->sw = p->width * p->supersample;
+    c->sh = p->height * p->supersample;
+    for (size_t f = 0; f < c->nf; ++f)
+        for (int k = 0; k < 3; ++k)
+            if (c->tri[3 * f + (size_t)k] >= c->nv)
+                return mdc__fail(diag, MDC_ERROR_INDEX_OUT_OF_RANGE, MDC_DIAG_NONE, MDC_DIAG_NONE,
+                                 f, "triangle %zu uses vertex %lu of %zu", f,
+                                 (unsigned long)c->tri[3 * f + (size_t)k], c->nv);
+
+    c->vok = (unsigned char *)mdc__calloc_array(&c->al, c->nv, 1);
+    if (!mdc__mul_ok(c->nv, 3, &n3)) goto oom;
+    c->scr = (double *)mdc__malloc_array(&c->al, n3, sizeof(double));
+    if (!c->vok || !c->scr) goto oom;
+    for (size_t f = 0; f < c->nf; ++f) {
+        const uint32_t *t = c->tri + 3 * f;
+        if (is_finite3(c->pos + 3 * (size_t)t[0]) && is_finite3(c->pos + 3 * (size_t)t[1]) &&
+            is_finite3(c->pos + 3 * (size_t)t[2]))
+            c->vok[t[0]] = c->vok[t[1]] = c->vok[t[2]] = 1;
+    }
+    for (size_t i = 0; i < c->nv; ++i)
+        if (c->vok[i]) {
+            bbox_add(lo, hi, c->pos + 3 * i);
+            any = 1;
+        }
+    for (size_t i = 0; i < p->line_point_count; ++i)
+        if (is_finite3(p->line_points + 3 * i)) {
+            bbox_add(lo, hi, p->line_points + 3 * i);
+            any = 1;
+        }
+    if (!any)
+        for (int k = 0; k < 3; ++k) lo[k] = hi[k] = 0.0;
+    /* halves first: hi - lo can overflow for coordinates near DBL_MAX */
+    for (int k = 0; k < 3; ++k) {
+        double h = hi[k] * 0.5 - lo[k] * 0.5;
+        c->center[k] = lo[k] * 0.5 + hi[k] * 0.5;
+        ext[k] = h;
+        if (h > half) half = h;
+    }
+    if (half > 0.0) {
+        int e;
+        (void)frexp(half, &e);
+        c->norm = ldexp(1.0, -e); /* a power of two: scaling is exact */
+    } else {
+        c->norm = 1.0;
+    }
+
+    if (p->shading == MDC_SHADING_SMOOTH) {
+        c->vnormal = (double *)mdc__calloc_array(&c->al, n3, sizeof(double));
+        if (!c->vnormal) goto oom;
+        for (size_t f = 0; f < c->nf; ++f) {
+            const uint32_t *t = c->tri + 3 * f;
+            double n[3];
+            if (!c->vok[t[0]] || !c->vok[t[1]] || !c->vok[t[2]]) continue;
+            if (!is_finite3(c->pos + 3 * (size_t)t[0]) || !is_finite3(c->pos + 3 * (size_t)t[1]) ||
+                !is_finite3(c->pos + 3 * (size_t)t[2]))
+                continue;
+            cross_of(c, (uint32_t)f, n);
+            for (int i = 0; i < 3; ++i)
+                for (int k = 0; k < 3; ++k) c->vnormal[3 * (size_t)t[i] + (size_t)k] += n[k];
+        }
+    }
+
+    if (p->face_labels && c->nf) {
+        const uint32_t *lab = p->face_labels;
+        uint32_t cache_key[64];
+        unsigned char cache_rgb[64][3];
+        if (p->recolor_labels) {
+            if (!mdc__recolor_labels(&c->al, c->tri, c->nf, p->face_labels, &c->palette_index))
+                goto oom;
+            lab = c->palette_index;
+        }
+        c->face_color = (unsigned char *)mdc__malloc_array(&c->al, c->nf, 3);
+        if (!c->face_color) goto oom;
+        for (int i = 0; i < 64; ++i) cache_key[i] = UINT32_MAX;
+        for (size_t f = 0; f < c->nf; ++f) {
+            uint32_t l = lab[f], h = (uint32_t)(mdc__hash64(l) & 63);
+            unsigned char *o = c->face_color + 3 * f;
+            if (l == UINT32_MAX) {
+                memcpy(o, p->base_rgb, 3);
+                continue;
+            }
+            if (cache_key[h] != l) {
+                cache_key[h] = l;
+                mdc__label_color(l, cache_rgb[h]);
+            }
+            memcpy(o, cache_rgb[h], 3);
+        }
+    }
+
+    for (int i = 0; i < 256; ++i) c->lin_of_srgb[i] = (float)srgb_decode(i / 255.0);
+    for (int i = 0; i <= 4096; ++i)
+        c->srgb_of_lin[i] = (unsigned char)(srgb_encode(i / 4096.0) * 255.0 + 0.5);
+    c->light[0] = -0.40;
+    c->light[1] = 0.50;
+    c->light[2] = 0.77;
+    (void)normalize3(c->light);
+    c->half[0] = c->light[0];
+    c->half[1] = c->light[1];
+    c->half[2] = c->light[2] + 1.0;
+    (void)normalize3(c->half);
+
+    /* Band buffers, sized for the widest viewport; rows beyond the band
+     * (the halo) let outlines see across band boundaries. */
+    halo = p->outlines ? c->k + 1 : 0;
+    {
+        uint32_t cols = 1;
+        while (cols * cols < p->views) ++cols;
+        for (uint32_t col = 0; col < cols; ++col) {
+            size_t w = (size_t)(p->width * (col + 1) / cols - p->width * col / cols) * (size_t)c->k;
+            if (w > max_band_w) max_band_w = w;
+        }
+    }
+    {
+        size_t rows_out = BAND_SAMPLES / (max_band_w * (size_t)c->k), rows;
+        if (rows_out < 1) rows_out = 1;
+        if (rows_out > p->height) rows_out = p->height;
+        rows = rows_out * (size_t)c->k + 2 * (size_t)halo;
+        if (!mdc__mul_ok(rows, max_band_w, &band_cap)) goto oom;
+        c->z = (float *)mdc__malloc_array(&c->al, band_cap, sizeof(float));
+        c->id = (uint32_t *)mdc__malloc_array(&c->al, band_cap, sizeof(uint32_t));
+        c->rgba = (unsigned char *)mdc__malloc_array(&c->al, band_cap, 4);
+        if (!c->z || !c->id || !c->rgba) goto oom;
+
+        for (uint32_t y = 0; y < p->height; ++y) {
+            unsigned char *row = pixels + (size_t)y * stride;
+            for (uint32_t x = 0; x < p->width; ++x) memcpy(row + 4 * (size_t)x, p->background, 4);
+        }
+        for (uint32_t vi = 0; vi < p->views; ++vi) {
+            view v;
+            memset(&v, 0, sizeof v);
+            for (size_t i = 0; i < c->nv; ++i)
+                if (!c->vok[i]) c->scr[3 * i] = c->scr[3 * i + 1] = c->scr[3 * i + 2] = NAN;
+            setup_view(c, &v, vi, ext);
+            for (int y0 = v.vy0; y0 < v.vy1; y0 += (int)(rows_out * (size_t)c->k)) {
+                int y1 = y0 + (int)(rows_out * (size_t)c->k);
+                size_t nb;
+                if (y1 > v.vy1) y1 = v.vy1;
+                c->bx0 = v.vx0;
+                c->bw = v.vx1 - v.vx0;
+                c->by0 = y0 - halo < v.vy0 ? v.vy0 : y0 - halo;
+                c->bh = (y1 + halo > v.vy1 ? v.vy1 : y1 + halo) - c->by0;
+                if (c->bw <= 0 || c->bh <= 0) continue;
+                nb = (size_t)c->bw * (size_t)c->bh;
+                for (size_t i = 0; i < nb; ++i) {
+                    c->z[i] = FLT_MAX;
+                    c->id[i] = NONE_ID;
+                }
+                for (size_t f = 0; f < c->nf; ++f) {
+                    const uint32_t *t = c->tri + 3 * f;
+                    raster_triangle(c, c->scr + 3 * (size_t)t[0], c->scr + 3 * (size_t)t[1],
+                                    c->scr + 3 * (size_t)t[2], (uint32_t)f, p->cull_backfaces);
+                }
+                shade_band(c, &v);
+                if (p->line_segment_count) draw_lines(c, &v);
+                downsample(c, y0, y1, pixels, stride);
+            }
+        }
+    }
+    mdc__diag_ok(diag);
+    return MDC_OK;
+oom:
+    return mdc__fail_simple(diag, MDC_ERROR_OUT_OF_MEMORY, "no memory for rendering");
+}
+
+static mdc_status render_start(ctx *c, mdc_render_params *rp, const double *positions,
+                               size_t vertex_count, const uint32_t *triangles,
+                               size_t triangle_count, const mdc_render_params *params,
+                               mdc_diag *diag)
+{
+    mdc_status st;
+    memset(c, 0, sizeof *c);
+    mdc_render_params_init(rp, sizeof *rp);
+    if ((st = mdc__params_copy(rp, sizeof *rp, params, diag, "mdc_render_params")) != MDC_OK)
+        return st;
+    if ((st = check_params(rp, diag)) != MDC_OK) return st;
+    if (!mdc__alloc_init(&c->al, rp->allocator))
+        return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT,
+                                "allocator lacks one of its functions");
+    if ((vertex_count && !positions) || (triangle_count && !triangles))
+        return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT, "positions or triangles is NULL");
+    if (triangle_count >= UINT32_MAX)
+        return mdc__fail_simple(diag, MDC_ERROR_LIMIT_EXCEEDED, "%zu triangles; at most %lu",
+                                triangle_count, (unsigned long)UINT32_MAX - 1);
+    c->p = rp;
+    c->pos = positions;
+    c->nv = vertex_count;
+    c->tri = triangles;
+    c->nf = triangle_count;
+    return MDC_OK;
+}
+
+mdc_status mdc_render_to_buffer(const double *positions, size_t vertex_count,
+                                const uint32_t *triangles, size_t triangle_count,
+                                const mdc_render_params *params, unsigned char *pixels,
+                                size_t stride, mdc_diag *diag)
+{
+    mdc_render_params rp;
+    ctx c;
+    mdc_status st = render_start(&c, &rp, positions, vertex_count, triangles, triangle_count,
+                                 params, diag);
+    if (st != MDC_OK) return st;
+    if (!pixels || stride / 4 < rp.width)
+        return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT,
+                                "pixels is NULL or stride %zu is below 4 * width", stride);
+    st = render_core(&c, pixels, stride, diag);
+    ctx_free(&c);
+    return st;
+}
+
+mdc_status mdc_render(const double *positions, size_t vertex_count, const uint32_t *triangles,
+                      size_t triangle_count, const mdc_render_params *params, mdc_image *out,
+                      mdc_diag *diag)
+{
+    mdc_render_params rp;
+    mdc_image img;
+    ctx c;
+    mdc_status st = render_start(&c, &rp, positions, vertex_count, triangles, triangle_count,
+                                 params, diag);
+    if (st != MDC_OK) return st;
+    if (!out) return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT, "out is NULL");
+    st = mdc_image_create(rp.width, rp.height, NULL, rp.allocator, &img, diag);
+    if (st != MDC_OK) return st;
+    st = render_core(&c, img.pixels, img.stride, diag);
+    ctx_free(&c);
+    if (st != MDC_OK) {
+        mdc_image_free(&img);
+        return st;
+    }
+    *out = img;
+    return MDC_OK;
+}

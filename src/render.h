@@ -1,0 +1,23 @@
+/* Internal interface of the software renderer: the label palette, shared
+ * with the writers so that files and pictures colour labels alike. */
+#ifndef MDC_RENDER_H
+#define MDC_RENDER_H
+
+#include "internal.h"
+
+/* The palette: sRGB colour of `label` (see mdc_render_label_color).
+ * MDC_MESH_NONE gets a neutral grey. */
+void mdc__label_color(uint32_t label, unsigned char rgb[3]);
+
+/* Greedy colouring of the label adjacency graph: labels whose triangles
+ * share an edge get different palette indices, smallest index first, labels
+ * visited in increasing order. On success *out_labels (caller frees with
+ * mdc__free) has triangle_count entries, the palette index for each
+ * triangle's label (MDC_MESH_NONE stays MDC_MESH_NONE). Triangles with an
+ * index >= vertex_count must have been rejected by the caller. Returns 0 on
+ * allocation failure. */
+int mdc__recolor_labels(const mdc__alloc *al, const uint32_t *triangles,
+                        size_t triangle_count, const uint32_t *labels,
+                        uint32_t **out_labels);
+
+#endif /* MDC_RENDER_H */
