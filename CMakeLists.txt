@@ -58,6 +58,8 @@ set(MDC_SOURCES
   src/common.c
   src/mesh.c
   src/metrics.c
+  src/render.c
+  src/png.c
 )
 
 add_library(meshdecomp_objects OBJECT ${MDC_SOURCES})
