@@ -7,3 +7,5 @@ function(mdc_add_bench name)
     target_link_libraries(bench_${name} PRIVATE m)
   endif()
 endfunction()
+
+mdc_add_bench(render)
