@@ -34,3 +34,10 @@ mdc_add_test(mesh)
 
 # ---- segmentation metrics ----
 mdc_add_test(metrics)
+
+# ---- pictures ----
+mdc_add_test(png)
+find_program(MDC_PNGCHECK pngcheck)
+# exits 77 (skipped) when pngcheck is not installed
+add_test(NAME png_pngcheck COMMAND test_png --pngcheck "${MDC_PNGCHECK}")
+set_tests_properties(png_pngcheck PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
