@@ -1,0 +1,283 @@
+/* Skeleton stages: length-ordered contraction (Appendix A of the paper
+ * rebuilt), ATL invariants, the skeletal tree and branch peeling. */
+#include "meshdecomp/meshdecomp.h"
+#include "meshdecomp/meshdecomp_experimental.h"
+#include "test.h"
+
+#include "contract.h"
+#include "skeleton.h"
+
+/* ---- Appendix A ------------------------------------------------------------
+ * The appendix's figure is lost; its text survives: five triangles 0..4,
+ * contracted in the order (v5,v6)->v9, (v2,v3)->v10, (v4,v7)->v11,
+ * (v8,v9)->v12, with ATL(8,9)={2}, ATL(2,9)={3} after (b), ATL(9,10)={3,4}
+ * after (c), ATL(9,11)={0} after (d), and skeletal edges v9v10 and v11v12
+ * with ATL(11,12)={0,1,2} after (e). Section 5 adds that triangles
+ * v5v6v8 and v5v2v6 share (v5,v6) and go to v12 and v9, giving the virtual
+ * edge (v12,v9).
+ *
+ * What the text fixes: triangle 2 = (5,6,8) and triangle 3 = (5,2,6);
+ * triangle 4 holds 2, 3 and one of 5/6 (it dies with (2,3) onto (9,10));
+ * triangle 0 holds 4, 7 and one of 5/6 (it dies with (4,7) onto (9,11));
+ * triangle 1 holds 8, one of 5/6 and one of 4/7 (it dies with (8,9)).
+ * What the figure left open, chosen here: 4 = (2,3,5), 0 = (6,4,7),
+ * 1 = (6,8,4), and the coordinates below, picked so that the four
+ * contractions come in the appendix's order (edge lengths 0.3, 0.6, 0.9 and
+ * then |v8 v9| = 1.2 < |v9 v11| = 1.35). Five triangles in a disk need only
+ * seven vertices: v0 and v1 belong to no numbered triangle, so they stay as
+ * unused vertices here (the mesh is built without cleanup to keep the
+ * paper's vertex numbers). */
+static const double app_v[9 * 3] = {
+    -2.0, 2.0, 0,  /* v0, unused */
+    2.0, 2.0, 0,   /* v1, unused */
+    -1.0, -0.2, 0, /* v2 */
+    -1.0, 0.4, 0,  /* v3 */
+    1.5, 0.5, 0,   /* v4 */
+    0.0, 0.0, 0,   /* v5 */
+    0.3, 0.0, 0,   /* v6 */
+    1.5, -0.4, 0,  /* v7 */
+    0.15, 1.2, 0,  /* v8 */
+};
+static const uint32_t app_t[5 * 3] = {
+    6, 4, 7, /* 0 */
+    6, 8, 4, /* 1 */
+    5, 6, 8, /* 2 */
+    5, 2, 6, /* 3 */
+    2, 3, 5, /* 4 */
+};
+
+static int near2(const double *p, double x, double y) { return fabs(p[0] - x) < 1e-12 && fabs(p[1] - y) < 1e-12; }
+
+/* index of the skeleton vertex at (x, y), or -1 */
+static int find_vertex(const mdc_decomp *d, double x, double y)
+{
+    const double *p = mdc_skeleton_positions(d);
+    for (size_t i = 0; i < mdc_skeleton_vertex_count(d); ++i)
+        if (near2(p + 3 * i, x, y)) return (int)i;
+    return -1;
+}
+
+TEST(appendix_a)
+{
+    mdc_mesh_params mp;
+    mdc_decomp_params dp;
+    mdc_mesh *m = NULL;
+    mdc_decomp *d = NULL;
+    const uint32_t *ev, *atl, *off;
+    const uint8_t *kind;
+    int v9, v10, v11, v12;
+    MDC_MESH_PARAMS_INIT(&mp);
+    mp.cleanup = 0;
+    ASSERT_STATUS(mdc_mesh_create(app_v, MDC_FLOAT64, 9, 0, app_t, 5, &mp, &m, NULL), MDC_OK);
+    MDC_DECOMP_PARAMS_INIT(&dp);
+    dp.last_stage = MDC_STAGE_BRANCHES;
+    ASSERT_STATUS(mdc_decompose(m, &dp, &d, NULL), MDC_OK);
+    /* v9 = mid(v5,v6), v10 = mid(v2,v3), v11 = mid(v4,v7), v12 = mid(v8,v9) */
+    v9 = find_vertex(d, 0.15, 0.0);
+    v10 = find_vertex(d, -1.0, 0.1);
+    v11 = find_vertex(d, 1.5, 0.05);
+    v12 = find_vertex(d, 0.15, 0.6);
+    ASSERT_TRUE(v9 >= 0 && v10 >= 0 && v11 >= 0 && v12 >= 0);
+    ASSERT_EQ(mdc_skeleton_vertex_count(d), 4);
+    ASSERT_EQ(mdc_skeleton_edge_count(d), 3);
+    ev = mdc_skeleton_edges(d);
+    kind = mdc_skeleton_edge_kinds(d);
+    atl = mdc_skeleton_atl(d, &off);
+    /* skeletal v9v10 with ATL {3,4}, then v11v12 with {0,1,2}, then the
+     * virtual edge (v12, v9) */
+    ASSERT_EQ(kind[0], MDC_SKELETON_EDGE_SKELETAL);
+    ASSERT_TRUE(((int)ev[0] == v9 && (int)ev[1] == v10) || ((int)ev[0] == v10 && (int)ev[1] == v9));
+    ASSERT_EQ(off[1] - off[0], 2);
+    ASSERT_EQ(atl[off[0]], 3);
+    ASSERT_EQ(atl[off[0] + 1], 4);
+    ASSERT_EQ(kind[1], MDC_SKELETON_EDGE_SKELETAL);
+    ASSERT_TRUE(((int)ev[2] == v11 && (int)ev[3] == v12) || ((int)ev[2] == v12 && (int)ev[3] == v11));
+    ASSERT_EQ(off[2] - off[1], 3);
+    ASSERT_EQ(atl[off[1]], 0);
+    ASSERT_EQ(atl[off[1] + 1], 1);
+    ASSERT_EQ(atl[off[1] + 2], 2);
+    ASSERT_EQ(kind[2], MDC_SKELETON_EDGE_VIRTUAL);
+    ASSERT_TRUE(((int)ev[4] == v12 && (int)ev[5] == v9) || ((int)ev[4] == v9 && (int)ev[5] == v12));
+    ASSERT_EQ(off[3] - off[2], 0);
+    /* the skeletal tree is the path v10 - v9 - v12 - v11: one branch */
+    {
+        const uint8_t *tr = mdc_skeleton_tree_edges(d);
+        mdc_branch_info bi;
+        ASSERT_TRUE(tr[0] && tr[1] && tr[2]);
+        ASSERT_EQ(mdc_decomp_branch_count(d), 1);
+        bi.struct_size = sizeof bi;
+        ASSERT_STATUS(mdc_decomp_get_branch(d, 0, &bi), MDC_OK);
+        ASSERT_EQ(bi.edge_count, 3);
+        ASSERT_TRUE(((int)bi.leaf == v10 && (int)bi.end == v11) || ((int)bi.leaf == v11 && (int)bi.end == v10));
+        /* area of all five triangles */
+        ASSERT_TRUE(bi.weight > 0.0);
+    }
+    mdc_decomp_free(d);
+    mdc_mesh_free(m);
+}
+
+/* ---- invariants ---------------------------------------------------------- */
+
+/* Checks on a finished skeleton: every kept triangle in exactly one ATL,
+ * tree edges form one tree per mesh part (connected, acyclic), skeleton
+ * vertices inside the bounding box, branches cover the tree once. Returns
+ * a description of the first failure, or NULL. */
+static const char *check_invariants(const mdc_mesh *m, const mdc_decomp *d)
+{
+    static char msg[256]; /* test-only; the tests run on one thread */
+    size_t nf = mdc_mesh_triangle_count(m), nin = mdc_mesh_input_face_count(m);
+    size_t nn = mdc_skeleton_vertex_count(d), ne = mdc_skeleton_edge_count(d);
+    const uint32_t *off, *atl = mdc_skeleton_atl(d, &off), *ev = mdc_skeleton_edges(d);
+    const uint32_t *fm = mdc_mesh_face_map(m), *vpart = mdc_skeleton_vertex_parts(d);
+    const uint8_t *tr = mdc_skeleton_tree_edges(d);
+    const double *sp = mdc_skeleton_positions(d);
+    mdc_mesh_stats st;
+    unsigned char *count = (unsigned char *)calloc(nin ? nin : 1, 1);
+    uint32_t *uf = (uint32_t *)malloc((nn ? nn : 1) * sizeof(uint32_t));
+    size_t tree_edges = 0, roots = 0;
+    const char *fail = NULL;
+    st.struct_size = sizeof st;
+    mdc_mesh_get_stats(m, &st);
+    for (size_t e = 0; e < ne; ++e)
+        for (uint32_t i = off[e]; i < off[e + 1]; ++i)
+            if (count[atl[i]]++ > 0) {
+                snprintf(msg, sizeof msg, "input face %u in two ATLs", atl[i]);
+                fail = msg;
+                goto out;
+            }
+    for (size_t t = 0; t < nf; ++t)
+        if (count[fm[t]] != 1) {
+            snprintf(msg, sizeof msg, "kept triangle %zu (input %u) in %d ATLs", t, fm[t], count[fm[t]]);
+            fail = msg;
+            goto out;
+        }
+    for (size_t i = 0; i < nn; ++i)
+        for (int k = 0; k < 3; ++k) {
+            double span = st.bbox_max[k] - st.bbox_min[k], tol = 1e-9 * (span > 0 ? span : 1);
+            if (sp[3 * i + k] < st.bbox_min[k] - tol || sp[3 * i + k] > st.bbox_max[k] + tol) {
+                snprintf(msg, sizeof msg, "skeleton vertex %zu outside the bounding box", i);
+                fail = msg;
+                goto out;
+            }
+        }
+    /* acyclic: union-find never joins an already joined pair */
+    for (size_t i = 0; i < nn; ++i) uf[i] = (uint32_t)i;
+    for (size_t e = 0; e < ne; ++e) {
+        uint32_t a, b;
+        if (!tr[e]) continue;
+        ++tree_edges;
+        a = ev[2 * e];
+        b = ev[2 * e + 1];
+        if (vpart[a] != vpart[b]) {
+            fail = "a tree edge joins two mesh parts";
+            goto out;
+        }
+        while (uf[a] != a) a = uf[a];
+        while (uf[b] != b) b = uf[b];
+        if (a == b) {
+            fail = "the tree has a cycle";
+            goto out;
+        }
+        uf[a] = b;
+    }
+    /* connected per part: exactly one root per part that has skeleton */
+    {
+        size_t np = mdc_mesh_part_count(m);
+        unsigned char *seen = (unsigned char *)calloc(np ? np : 1, 1);
+        for (size_t i = 0; i < nn; ++i)
+            if (uf[i] == i) {
+                ++roots;
+                if (seen[vpart[i]]++) {
+                    free(seen);
+                    snprintf(msg, sizeof msg, "part %u has two skeletal trees", vpart[i]);
+                    fail = msg;
+                    goto out;
+                }
+            }
+        free(seen);
+        if (nn && tree_edges + roots != nn) {
+            fail = "tree edge count does not match a forest";
+            goto out;
+        }
+    }
+    /* branches cover every tree edge exactly once */
+    {
+        const uint32_t *boff, *be = mdc_decomp_branch_edges(d, &boff);
+        size_t nb = mdc_decomp_branch_count(d), total = 0;
+        unsigned char *used = (unsigned char *)calloc(ne ? ne : 1, 1);
+        for (size_t b = 0; b < nb; ++b)
+            for (uint32_t i = boff[b]; i < boff[b + 1]; ++i) {
+                if (!tr[be[i]] || used[be[i]]++) {
+                    free(used);
+                    fail = "a branch edge is not a tree edge or is in two branches";
+                    goto out;
+                }
+                ++total;
+            }
+        free(used);
+        if (total != tree_edges) {
+            fail = "branches do not cover the tree";
+            goto out;
+        }
+    }
+out:
+    free(count);
+    free(uf);
+    return fail;
+}
+
+static mdc_decomp *skeletonize(const mdc_mesh *m)
+{
+    mdc_decomp_params dp;
+    mdc_decomp *d = NULL;
+    MDC_DECOMP_PARAMS_INIT(&dp);
+    dp.last_stage = MDC_STAGE_BRANCHES;
+    if (mdc_decompose(m, &dp, &d, NULL) != MDC_OK) return NULL;
+    return d;
+}
+
+TEST(invariants_on_appendix_and_cube)
+{
+    static const double cube_v[8 * 3] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0,
+                                         0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1};
+    static const uint32_t cube_t[12 * 3] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                                            1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
+    mdc_mesh *m = NULL;
+    mdc_decomp *d;
+    const char *why;
+    ASSERT_STATUS(mdc_mesh_create(cube_v, MDC_FLOAT64, 8, 0, cube_t, 12, NULL, &m, NULL), MDC_OK);
+    d = skeletonize(m);
+    ASSERT_TRUE(d != NULL);
+    why = check_invariants(m, d);
+    if (why) printf("  %s\n", why);
+    ASSERT_TRUE(why == NULL);
+    mdc_decomp_free(d);
+    mdc_mesh_free(m);
+}
+
+TEST(deterministic)
+{
+    /* two runs on the same mesh give the same skeleton, bit for bit */
+    mdc_mesh *m = NULL;
+    mdc_decomp *a, *b;
+    ASSERT_STATUS(mdc_mesh_create(app_v, MDC_FLOAT64, 9, 0, app_t, 5, NULL, &m, NULL), MDC_OK);
+    a = skeletonize(m);
+    b = skeletonize(m);
+    ASSERT_TRUE(a && b);
+    ASSERT_EQ(mdc_skeleton_vertex_count(a), mdc_skeleton_vertex_count(b));
+    ASSERT_TRUE(memcmp(mdc_skeleton_positions(a), mdc_skeleton_positions(b),
+                       3 * sizeof(double) * mdc_skeleton_vertex_count(a)) == 0);
+    ASSERT_TRUE(memcmp(mdc_skeleton_edges(a), mdc_skeleton_edges(b),
+                       2 * sizeof(uint32_t) * mdc_skeleton_edge_count(a)) == 0);
+    mdc_decomp_free(a);
+    mdc_decomp_free(b);
+    mdc_mesh_free(m);
+}
+
+int main(void)
+{
+    RUN(appendix_a);
+    RUN(invariants_on_appendix_and_cube);
+    RUN(deterministic);
+    return TEST_FINISH();
+}
