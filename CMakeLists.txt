@@ -58,6 +58,13 @@ set(MDC_SOURCES
   src/common.c
   src/mesh.c
   src/metrics.c
+  src/heap.c
+  src/contract.c
+  src/skeleton.c
+  src/branches.c
+  src/sweep.c
+  src/components.c
+  src/decompose.c
   src/render.c
   src/png.c
 )

@@ -32,11 +32,15 @@ endfunction()
 # ---- foundation (mesh model, API) ----
 mdc_add_test(mesh)
 
+# ---- skeleton: contraction, tree, branches ----
+mdc_add_test(skeleton)
+
 # ---- segmentation metrics ----
 mdc_add_test(metrics)
 
 # ---- pictures ----
 mdc_add_test(png)
+mdc_add_test(render)
 find_program(MDC_PNGCHECK pngcheck)
 # exits 77 (skipped) when pngcheck is not installed
 add_test(NAME png_pngcheck COMMAND test_png --pngcheck "${MDC_PNGCHECK}")

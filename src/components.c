@@ -1,0 +1,316 @@
+/* Components: what the sweep left unassigned becomes components by
+ * connectivity, components below the size threshold merge into the
+ * neighbour they share the longest boundary with, and every result is
+ * reported per input face.
+ *
+ * Based on: Li et al., I3D 2001, sec. 6 ("Component Extraction");
+ * ../shared/paper/READING.md sec. 4 (leftovers by connectivity). */
+#include "sweep.h"
+
+#include "heap.h"
+
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#define NONE UINT32_MAX
+
+typedef struct cstate {
+    const mdc__alloc *al;
+    const mdc_mesh *m;
+    size_t nc;
+    uint32_t *parent;   /* union-find over components */
+    uint32_t *head;     /* first triangle of each component root */
+    uint32_t *tail;
+    uint32_t *next;     /* nf: next triangle of the same component */
+    double *area;       /* per component root (mesh units) */
+    uint32_t *part;     /* per component */
+} cstate;
+
+static uint32_t find(uint32_t *p, uint32_t x)
+{
+    uint32_t r = x;
+    while (p[r] != r) r = p[r];
+    while (p[x] != r) {
+        uint32_t n = p[x];
+        p[x] = r;
+        x = n;
+    }
+    return r;
+}
+
+static double tri_area(const double *pos, const uint32_t *tv)
+{
+    const double *a = pos + 3 * (size_t)tv[0], *b = pos + 3 * (size_t)tv[1], *c = pos + 3 * (size_t)tv[2];
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    double x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2], z = u[0] * w[1] - u[1] * w[0];
+    return 0.5 * sqrt(x * x + y * y + z * z);
+}
+
+static double edge_len(const mdc_mesh *m, uint32_t e)
+{
+    const double *a = m->pos + 3 * (size_t)m->edge_v[2 * (size_t)e], *b = m->pos + 3 * (size_t)m->edge_v[2 * (size_t)e + 1];
+    double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+    return sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+static uint64_t area_key(double a, uint32_t c)
+{
+    float f = (float)a;
+    uint32_t bits;
+    if (!(f >= 0.0f)) f = 0.0f;
+    memcpy(&bits, &f, sizeof bits);
+    return mdc__heap_key(bits, c);
+}
+
+/* Merges every component below its part's threshold into the neighbour it
+ * shares the longest boundary with, smallest first. */
+static int merge_small(cstate *cs, mdc_decomp *d, double rel)
+{
+    const mdc_mesh *m = cs->m;
+    mdc__heap h;
+    double *acc = NULL;
+    uint32_t *touched = NULL;
+    size_t ntouched = 0;
+    int ok = 0;
+    if (rel <= 0.0 || cs->nc < 2) return 1;
+    if (!mdc__heap_init(cs->al, &h, cs->nc)) return 0;
+    acc = (double *)mdc__calloc_array(cs->al, cs->nc, sizeof(double));
+    touched = (uint32_t *)mdc__malloc_array(cs->al, cs->nc, sizeof(uint32_t));
+    if (!acc || !touched) goto done;
+    for (size_t c = 0; c < cs->nc; ++c) {
+        double thr = rel * m->parts[cs->part[c]].area;
+        if (cs->head[c] != NONE && cs->area[c] < thr) mdc__heap_append(&h, area_key(cs->area[c], (uint32_t)c));
+    }
+    mdc__heap_build(&h);
+    while (h.size > 0) {
+        uint32_t c = mdc__heap_pop(&h, NULL), best = NONE;
+        double bl = -1.0;
+        ntouched = 0;
+        /* boundary lengths to each neighbouring component */
+        for (uint32_t t = cs->head[c]; t != NONE; t = cs->next[t])
+            for (int k = 0; k < 3; ++k) {
+                uint32_t e = m->face_edge[3 * (size_t)t + k];
+                double l = -1.0;
+                for (uint32_t i = m->edge_face_off[e]; i < m->edge_face_off[e + 1]; ++i) {
+                    uint32_t g = m->edge_face[i], o;
+                    if (g == t) continue;
+                    o = find(cs->parent, d->tri_comp[g]);
+                    if (o == c) continue;
+                    if (l < 0) l = edge_len(m, e);
+                    if (acc[o] == 0.0) touched[ntouched++] = o;
+                    acc[o] += l + 1e-300;
+                }
+            }
+        for (size_t i = 0; i < ntouched; ++i) {
+            uint32_t o = touched[i];
+            if (acc[o] > bl || (acc[o] == bl && o < best)) {
+                bl = acc[o];
+                best = o;
+            }
+        }
+        for (size_t i = 0; i < ntouched; ++i) acc[touched[i]] = 0.0;
+        if (best == NONE) continue; /* alone in its part */
+        /* c joins best: relabel c's triangles lazily through the union-find */
+        cs->parent[c] = best;
+        cs->next[cs->tail[best]] = cs->head[c];
+        cs->tail[best] = cs->tail[c];
+        cs->head[c] = cs->tail[c] = NONE;
+        cs->area[best] += cs->area[c];
+        if (mdc__heap_contains(&h, best)) {
+            double thr = rel * m->parts[cs->part[best]].area;
+            if (cs->area[best] >= thr) mdc__heap_remove(&h, best);
+            else mdc__heap_update(&h, area_key(cs->area[best], best));
+        }
+        if (d->comp[best].branch == NONE && d->comp[c].branch != NONE) {
+            /* keep the sweep's record when a leftover absorbs a swept part */
+            d->comp[best].branch = d->comp[c].branch;
+            d->comp[best].t_begin = d->comp[c].t_begin;
+            d->comp[best].t_end = d->comp[c].t_end;
+        }
+    }
+    ok = 1;
+done:
+    mdc__heap_free(cs->al, &h);
+    mdc__free(cs->al, acc);
+    mdc__free(cs->al, touched);
+    return ok;
+}
+
+mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_diag *diag)
+{
+    const mdc__alloc *al = &d->alloc;
+    const mdc_mesh *m = d->mesh;
+    const size_t nf = m->nf, ninput = m->input_nf;
+    cstate cs;
+    uint32_t *stack = NULL, *newid = NULL, *fill = NULL;
+    size_t nsweep = d->ncomp, nleft = 0, nfinal = 0, extra = 0;
+    mdc_component_info *comp = NULL;
+    mdc_status st = MDC_ERROR_OUT_OF_MEMORY;
+
+    memset(&cs, 0, sizeof cs);
+    cs.al = al;
+    cs.m = m;
+    if (mdc__report(prog, MDC_STAGE_COMPONENTS, 0.0))
+        return mdc__fail_simple(diag, MDC_ERROR_CANCELLED, "cancelled by the progress callback");
+
+    /* leftovers by connectivity (through edges), numbered after the sweep's */
+    stack = (uint32_t *)mdc__malloc_array(al, nf ? nf : 1, sizeof(uint32_t));
+    if (!stack) goto done;
+    {
+        uint32_t next_id = (uint32_t)nsweep;
+        for (size_t s0 = 0; s0 < nf; ++s0) {
+            size_t sp = 0;
+            if (d->tri_comp[s0] != NONE) continue;
+            d->tri_comp[s0] = next_id;
+            stack[sp++] = (uint32_t)s0;
+            while (sp > 0) {
+                uint32_t t = stack[--sp];
+                for (int k = 0; k < 3; ++k) {
+                    uint32_t e = m->face_edge[3 * (size_t)t + k];
+                    for (uint32_t i = m->edge_face_off[e]; i < m->edge_face_off[e + 1]; ++i) {
+                        uint32_t g = m->edge_face[i];
+                        if (d->tri_comp[g] != NONE) continue;
+                        d->tri_comp[g] = next_id;
+                        stack[sp++] = g;
+                    }
+                }
+            }
+            ++next_id;
+            ++nleft;
+        }
+    }
+    cs.nc = nsweep + nleft;
+    {
+        mdc_component_info *c2 = (mdc_component_info *)mdc__realloc_array(al, d->comp, cs.nc ? cs.nc : 1,
+                                                                         sizeof(mdc_component_info));
+        if (!c2) goto done;
+        d->comp = c2;
+        for (size_t c = nsweep; c < cs.nc; ++c) {
+            memset(&d->comp[c], 0, sizeof d->comp[c]);
+            d->comp[c].branch = NONE;
+        }
+    }
+    cs.parent = (uint32_t *)mdc__malloc_array(al, cs.nc ? cs.nc : 1, sizeof(uint32_t));
+    cs.head = (uint32_t *)mdc__malloc_array(al, cs.nc ? cs.nc : 1, sizeof(uint32_t));
+    cs.tail = (uint32_t *)mdc__malloc_array(al, cs.nc ? cs.nc : 1, sizeof(uint32_t));
+    cs.next = (uint32_t *)mdc__malloc_array(al, nf ? nf : 1, sizeof(uint32_t));
+    cs.area = (double *)mdc__calloc_array(al, cs.nc ? cs.nc : 1, sizeof(double));
+    cs.part = (uint32_t *)mdc__malloc_array(al, cs.nc ? cs.nc : 1, sizeof(uint32_t));
+    if (!cs.parent || !cs.head || !cs.tail || !cs.next || !cs.area || !cs.part) goto done;
+    for (size_t c = 0; c < cs.nc; ++c) {
+        cs.parent[c] = (uint32_t)c;
+        cs.head[c] = cs.tail[c] = NONE;
+        cs.part[c] = 0;
+    }
+    for (size_t t = nf; t-- > 0;) {
+        uint32_t c = d->tri_comp[t];
+        cs.next[t] = cs.head[c];
+        cs.head[c] = (uint32_t)t;
+        if (cs.tail[c] == NONE) cs.tail[c] = (uint32_t)t;
+        cs.area[c] += tri_area(m->pos, m->tri + 3 * t);
+        cs.part[c] = m->face_part[t];
+    }
+    if (mdc__report(prog, MDC_STAGE_COMPONENTS, 0.3)) {
+        st = MDC_ERROR_CANCELLED;
+        goto done;
+    }
+    if (!merge_small(&cs, d, d->params.min_component_area)) goto done;
+    if (mdc__report(prog, MDC_STAGE_COMPONENTS, 0.6)) {
+        st = MDC_ERROR_CANCELLED;
+        goto done;
+    }
+
+    /* final numbering: by the lowest input face of each component */
+    newid = (uint32_t *)mdc__malloc_array(al, cs.nc ? cs.nc : 1, sizeof(uint32_t));
+    if (!newid) goto done;
+    memset(newid, 0xff, (cs.nc ? cs.nc : 1) * sizeof(uint32_t));
+    for (size_t t = 0; t < nf; ++t) {
+        uint32_t r = find(cs.parent, d->tri_comp[t]);
+        if (newid[r] == NONE) newid[r] = (uint32_t)nfinal++;
+        d->tri_comp[t] = r;
+    }
+    for (size_t f = 0; f < ninput; ++f)
+        if (m->input_face_map[f] == NONE) {
+            extra = 1;
+            break;
+        }
+    comp = (mdc_component_info *)mdc__calloc_array(al, nfinal + extra, sizeof(mdc_component_info));
+    d->labels = (uint32_t *)mdc__malloc_array(al, ninput ? ninput : 1, sizeof(uint32_t));
+    d->comp_off = (uint32_t *)mdc__calloc_array(al, nfinal + extra + 1, sizeof(uint32_t));
+    d->comp_faces = (uint32_t *)mdc__malloc_array(al, ninput ? ninput : 1, sizeof(uint32_t));
+    fill = (uint32_t *)mdc__malloc_array(al, nfinal + extra + 1, sizeof(uint32_t));
+    if (!comp || !d->labels || !d->comp_off || !d->comp_faces || !fill) goto done;
+    for (size_t c = 0; c < cs.nc; ++c) {
+        uint32_t r = find(cs.parent, (uint32_t)c), id = newid[r];
+        if (r != c || id == NONE) continue;
+        comp[id].branch = d->comp[c].branch;
+        comp[id].t_begin = d->comp[c].t_begin;
+        comp[id].t_end = d->comp[c].t_end;
+        comp[id].part = cs.part[c];
+        for (int k = 0; k < 3; ++k) {
+            comp[id].bbox_min[k] = DBL_MAX;
+            comp[id].bbox_max[k] = -DBL_MAX;
+        }
+    }
+    if (extra) {
+        mdc_component_info *x = &comp[nfinal];
+        x->branch = NONE;
+        x->part = MDC_MESH_NONE;
+    }
+    for (size_t f = 0; f < ninput; ++f) {
+        uint32_t t = m->input_face_map[f];
+        uint32_t id = t == NONE ? (uint32_t)nfinal : newid[d->tri_comp[t]];
+        d->labels[f] = id;
+        d->comp_off[id + 1]++;
+        comp[id].faces++;
+    }
+    for (size_t t = 0; t < nf; ++t) {
+        mdc_component_info *x = &comp[newid[d->tri_comp[t]]];
+        const uint32_t *tv = m->tri + 3 * t;
+        double a = tri_area(m->pos, tv);
+        x->area += a;
+        for (int k = 0; k < 3; ++k) {
+            double cen = (m->pos[3 * (size_t)tv[0] + k] + m->pos[3 * (size_t)tv[1] + k] + m->pos[3 * (size_t)tv[2] + k]) / 3.0;
+            x->centroid[k] += a * cen;
+            for (int j = 0; j < 3; ++j) {
+                double v = m->pos[3 * (size_t)tv[j] + k];
+                if (v < x->bbox_min[k]) x->bbox_min[k] = v;
+                if (v > x->bbox_max[k]) x->bbox_max[k] = v;
+            }
+        }
+    }
+    for (size_t c = 0; c < nfinal + extra; ++c) {
+        comp[c].struct_size = sizeof comp[c];
+        for (int k = 0; k < 3; ++k) {
+            if (comp[c].area > 0) comp[c].centroid[k] /= comp[c].area;
+            if (comp[c].bbox_min[k] > comp[c].bbox_max[k]) comp[c].bbox_min[k] = comp[c].bbox_max[k] = 0.0;
+        }
+    }
+    for (size_t c = 0; c < nfinal + extra; ++c) d->comp_off[c + 1] += d->comp_off[c];
+    memcpy(fill, d->comp_off, (nfinal + extra + 1) * sizeof(uint32_t));
+    for (size_t f = 0; f < ninput; ++f) d->comp_faces[fill[d->labels[f]]++] = (uint32_t)f;
+    for (size_t t = 0; t < nf; ++t) d->tri_comp[t] = newid[d->tri_comp[t]];
+
+    mdc__free(al, d->comp);
+    d->comp = comp;
+    comp = NULL;
+    d->ncomp = nfinal + extra;
+    st = MDC_OK;
+done:
+    mdc__free(al, stack);
+    mdc__free(al, newid);
+    mdc__free(al, fill);
+    mdc__free(al, comp);
+    mdc__free(al, cs.parent);
+    mdc__free(al, cs.head);
+    mdc__free(al, cs.tail);
+    mdc__free(al, cs.next);
+    mdc__free(al, cs.area);
+    mdc__free(al, cs.part);
+    if (st == MDC_ERROR_CANCELLED) return mdc__fail_simple(diag, st, "cancelled by the progress callback");
+    if (st != MDC_OK) return mdc__fail_simple(diag, st, "out of memory building the components");
+    (void)mdc__report(prog, MDC_STAGE_COMPONENTS, 1.0);
+    return MDC_OK;
+}

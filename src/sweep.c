@@ -1,0 +1,911 @@
+/* Space sweeping: a plane travels along each branch from its leaf, the
+ * cross-section it cuts from the still unassigned surface is tracked
+ * through adjacency, its outline gives F(t) (perimeter or area) and H(t)
+ * (number of loops), the plane turns towards the natural axis of the
+ * volume, and the part between consecutive critical points of the profile
+ * becomes a component.
+ *
+ * Based on: Li et al., I3D 2001, sec. 3 (critical points, components) and
+ * sec. 6 (sweep plane movement, cross-section, orientation n_s, F and T);
+ * ../shared/paper/READING.md sec. 4 for the open points; docs/algorithm.md
+ * for what was chosen and the measurements behind it.
+ *
+ * The profile is analysed once the branch's sweep ends, with windows on
+ * both sides of each sample, rather than from past samples only: the sweep
+ * has to go some way past a critical point to see it anyway, and centred
+ * windows place the cut where the change happens instead of a few samples
+ * late. */
+#include "sweep.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define NONE UINT32_MAX
+#define PI 3.14159265358979323846
+
+/* ---- small helpers ------------------------------------------------------- */
+
+typedef struct vec32 {
+    uint32_t *v;
+    size_t n, cap;
+} vec32;
+
+static int vec_push(const mdc__alloc *al, vec32 *a, uint32_t x)
+{
+    if (a->n == a->cap) {
+        size_t nc = a->cap < 64 ? 64 : a->cap + a->cap / 2;
+        uint32_t *p = (uint32_t *)mdc__realloc_array(al, a->v, nc, sizeof(uint32_t));
+        if (!p) return 0;
+        a->v = p;
+        a->cap = nc;
+    }
+    a->v[a->n++] = x;
+    return 1;
+}
+
+static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static void cross3(const double *a, const double *b, double *o)
+{
+    o[0] = a[1] * b[2] - a[2] * b[1];
+    o[1] = a[2] * b[0] - a[0] * b[2];
+    o[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static double norm3(const double *a) { return sqrt(dot3(a, a)); }
+
+static int normalize3(double *a)
+{
+    double l = norm3(a);
+    if (!(l > 0.0) || !isfinite(l)) return 0;
+    a[0] /= l;
+    a[1] /= l;
+    a[2] /= l;
+    return 1;
+}
+
+static void tri_normal(const double *q, const uint32_t *tv, double *n)
+{
+    const double *a = q + 3 * (size_t)tv[0], *b = q + 3 * (size_t)tv[1], *c = q + 3 * (size_t)tv[2];
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    cross3(u, w, n);
+    if (!normalize3(n)) n[0] = n[1] = n[2] = 0.0;
+}
+
+static double tri_area(const double *q, const uint32_t *tv)
+{
+    double n[3];
+    const double *a = q + 3 * (size_t)tv[0], *b = q + 3 * (size_t)tv[1], *c = q + 3 * (size_t)tv[2];
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    cross3(u, w, n);
+    return 0.5 * norm3(n);
+}
+
+/* ---- the critical-point analysis ---------------------------------------- */
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : (x > y ? 1 : 0);
+}
+
+static void smooth(const mdc__crit_params *cp, const double *f, size_t n, double *out, double *win)
+{
+    const size_t w = cp->smoothing_width, hw = w / 2;
+    if (cp->smoothing == MDC_SMOOTH_NONE || w <= 1) {
+        memcpy(out, f, n * sizeof(double));
+        return;
+    }
+    for (size_t i = 0; i < n; ++i) {
+        size_t lo = i >= hw ? i - hw : 0, hi = i + hw < n ? i + hw : n - 1, m = hi - lo + 1;
+        if (cp->smoothing == MDC_SMOOTH_MEDIAN) {
+            memcpy(win, f + lo, m * sizeof(double));
+            qsort(win, m, sizeof(double), cmp_double);
+            out[i] = m % 2 ? win[m / 2] : 0.5 * (win[m / 2 - 1] + win[m / 2]);
+        } else {
+            /* Gaussian with sigma = w / 4, truncated to the window */
+            double sum = 0.0, ws = 0.0, sg = (double)w / 4.0;
+            for (size_t j = lo; j <= hi; ++j) {
+                double x = ((double)j - (double)i) / sg, g = exp(-0.5 * x * x);
+                sum += g * f[j];
+                ws += g;
+            }
+            out[i] = sum / ws;
+        }
+    }
+}
+
+/* Linear interpolation of y at x over increasing xs. */
+static double interp(const double *xs, const double *ys, size_t n, double x)
+{
+    size_t lo = 0, hi = n - 1;
+    if (x <= xs[0]) return ys[0];
+    if (x >= xs[n - 1]) return ys[n - 1];
+    while (hi - lo > 1) {
+        size_t mid = (lo + hi) / 2;
+        if (xs[mid] <= x) lo = mid;
+        else hi = mid;
+    }
+    if (xs[hi] == xs[lo]) return ys[lo];
+    return ys[lo] + (ys[hi] - ys[lo]) * (x - xs[lo]) / (xs[hi] - xs[lo]);
+}
+
+/* Local radius of the cross-section: what a circle of that measure has. */
+static double local_radius(const mdc__crit_params *cp, double f, uint32_t h)
+{
+    double k = h > 1 ? (double)h : 1.0;
+    if (cp->measure == MDC_MEASURE_AREA) return sqrt((f > 0 ? f : 0) / (PI * k));
+    return (f > 0 ? f : 0) / (2.0 * PI * k);
+}
+
+size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const double *f,
+                            const uint32_t *h, const double *gap, size_t n, double *fs,
+                            uint32_t *cuts, uint32_t *kinds, double *scratch)
+{
+    /* scratch: 4 * n doubles */
+    double *lg = scratch, *slope = scratch + n, *rho = scratch + 2 * n, *win = scratch + 3 * n;
+    size_t ncut = 0;
+    double fmax = 0.0, floor_f;
+    const double steep = 0.5; /* relative change of radius per radius travelled */
+    const double ljump = log(1.0 + cp->jump);
+    size_t cap_end = 0;
+
+    if (n < 3) {
+        if (n) memcpy(fs, f, n * sizeof(double));
+        return 0;
+    }
+    smooth(cp, f, n, fs, win);
+    for (size_t i = 0; i < n; ++i)
+        if (fs[i] > fmax) fmax = fs[i];
+    if (!(fmax > 0.0)) return 0;
+    /* values below the noise floor carry no shape: clamp before the log */
+    floor_f = fmax * (cp->noise > 1e-6 ? cp->noise : 1e-6);
+    for (size_t i = 0; i < n; ++i) {
+        lg[i] = log(fs[i] > floor_f ? fs[i] : floor_f);
+        rho[i] = local_radius(cp, fs[i] > floor_f ? fs[i] : floor_f, h[i]);
+    }
+    /* slope of log F per local radius, over a window of one radius */
+    for (size_t i = 0; i < n; ++i) {
+        double hw = 0.5 * rho[i];
+        double a = interp(t, lg, n, t[i] - hw), b = interp(t, lg, n, t[i] + hw);
+        double span = (t[i] + hw < t[n - 1] ? t[i] + hw : t[n - 1]) - (t[i] - hw > t[0] ? t[i] - hw : t[0]);
+        slope[i] = span > 0 ? (b - a) / span * rho[i] : 0.0;
+    }
+    /* The cap: from the start, F grows from a point to the first cross-
+     * section of the part. That rise is the start, not a critical point;
+     * it ends where the growth stops being steep. */
+    while (cap_end < n && slope[cap_end] >= steep) ++cap_end;
+
+    for (size_t i = cap_end; i < n;) {
+        size_t j, a, b;
+        int sign;
+        if (fabs(slope[i]) < steep) {
+            ++i;
+            continue;
+        }
+        sign = slope[i] > 0 ? 1 : -1;
+        j = i;
+        while (j + 1 < n && slope[j + 1] * sign >= 0.5 * steep) ++j;
+        /* extend to where the change flattens out */
+        a = i;
+        while (a > cap_end && slope[a - 1] * sign > 0.25 * steep) --a;
+        b = j;
+        while (b + 1 < n && slope[b + 1] * sign > 0.25 * steep) ++b;
+        if (fabs(lg[b] - lg[a]) >= ljump) {
+            uint32_t at = (uint32_t)(sign > 0 ? a : b);
+            if (ncut == 0 || at > cuts[ncut - 1]) {
+                cuts[ncut] = at;
+                kinds[ncut] = 1;
+                ++ncut;
+            }
+            if (sign > 0) {
+                /* entering a larger part: what follows is for the branches
+                 * that continue through it */
+                return ncut;
+            }
+        }
+        i = b + 1;
+    }
+    (void)gap;
+    return ncut;
+}
+
+/* ---- the sweep ----------------------------------------------------------- */
+
+typedef struct seg {
+    uint32_t tri;
+    uint32_t e[2];      /* crossing edges */
+    double p[2][3];     /* their crossing points */
+    uint8_t used;
+} seg;
+
+typedef struct erec {
+    uint32_t s[2];      /* up to two segments through the edge */
+} erec;
+
+typedef struct sstate {
+    mdc_decomp *d;
+    const mdc_mesh *m;
+    const double *q;
+    const mdc__alloc *al;
+    uint32_t cur;         /* stamp of the current sweep */
+    uint32_t step;        /* stamp of the current step, for edge records */
+    uint32_t *stamp;      /* nf */
+    uint32_t *front_at;   /* nf: sample at which the triangle was reached */
+    uint8_t *state;       /* nf: 1 front, 2 swept */
+    uint8_t *valid;       /* nf: three distinct vertices */
+    double *area;         /* nf */
+    uint32_t *estamp;     /* ne */
+    uint32_t *eslot;      /* ne */
+    erec *er;
+    size_t ner, cer;
+    seg *segs;
+    size_t nseg, cseg;
+    uint32_t *order;      /* segment order of one loop */
+    size_t corder;
+    vec32 front, nfront, stack, visited;
+    double visited_area;  /* surface the current sweep has reached */
+    double median_edge;
+    /* samples of the current branch */
+    double *st, *sf, *sg, *sp, *sn, *sfs;
+    uint32_t *sh;
+    size_t ns, cs;
+    /* components */
+    uint32_t *comp_branch;
+    double *comp_t0, *comp_t1;
+    size_t ncomp, ccomp;
+    /* all samples, for the handle */
+    mdc__buf all;
+} sstate;
+
+static int grow(const mdc__alloc *al, void **p, size_t *cap, size_t need, size_t size)
+{
+    size_t nc;
+    void *q;
+    if (need <= *cap) return 1;
+    nc = *cap < 64 ? 64 : *cap + *cap / 2;
+    if (nc < need) nc = need;
+    q = mdc__realloc_array(al, *p, nc, size);
+    if (!q) return 0;
+    *p = q;
+    *cap = nc;
+    return 1;
+}
+
+static int push_sample(sstate *s, double t, double f, uint32_t h, double gap, const double *pt,
+                       const double *nn)
+{
+    if (s->ns == s->cs) {
+        size_t c = s->cs, need = s->ns + 1;
+        size_t cc;
+        cc = c;
+        if (!grow(s->al, (void **)&s->st, &cc, need, sizeof(double))) return 0;
+        cc = c;
+        if (!grow(s->al, (void **)&s->sf, &cc, need, sizeof(double))) return 0;
+        cc = c;
+        if (!grow(s->al, (void **)&s->sg, &cc, need, sizeof(double))) return 0;
+        cc = c;
+        if (!grow(s->al, (void **)&s->sfs, &cc, need, sizeof(double))) return 0;
+        cc = c;
+        if (!grow(s->al, (void **)&s->sh, &cc, need, sizeof(uint32_t))) return 0;
+        cc = c;
+        if (!grow(s->al, (void **)&s->sp, &cc, need, 3 * sizeof(double))) return 0;
+        cc = c;
+        if (!grow(s->al, (void **)&s->sn, &cc, need, 3 * sizeof(double))) return 0;
+        s->cs = cc;
+    }
+    s->st[s->ns] = t;
+    s->sf[s->ns] = f;
+    s->sh[s->ns] = h;
+    s->sg[s->ns] = gap;
+    memcpy(s->sp + 3 * s->ns, pt, 3 * sizeof(double));
+    memcpy(s->sn + 3 * s->ns, nn, 3 * sizeof(double));
+    s->ns++;
+    return 1;
+}
+
+/* Signed distances of a triangle's vertices to the plane; returns how many
+ * are strictly below it. */
+static int classify(const sstate *s, uint32_t t, const double *p, const double *n, double *dv)
+{
+    int below = 0;
+    for (int k = 0; k < 3; ++k) {
+        const double *x = s->q + 3 * (size_t)s->m->tri[3 * (size_t)t + k];
+        double dd[3] = {x[0] - p[0], x[1] - p[1], x[2] - p[2]};
+        dv[k] = dot3(dd, n);
+        below += dv[k] < 0.0;
+    }
+    return below;
+}
+
+/* Reaches the neighbours of triangle t across its edges: those with a
+ * vertex below the plane join the front, or the swept region when wholly
+ * below (and then their neighbours are looked at too). */
+static int reach_neighbours(sstate *s, uint32_t t0, const double *p, const double *n, uint32_t sample)
+{
+    const mdc_mesh *m = s->m;
+    s->stack.n = 0;
+    if (!vec_push(s->al, &s->stack, t0)) return 0;
+    while (s->stack.n > 0) {
+        uint32_t t = s->stack.v[--s->stack.n];
+        for (int k = 0; k < 3; ++k) {
+            uint32_t e = m->face_edge[3 * (size_t)t + k];
+            for (uint32_t i = m->edge_face_off[e]; i < m->edge_face_off[e + 1]; ++i) {
+                uint32_t g = m->edge_face[i];
+                double dv[3];
+                int below;
+                if (g == t || s->stamp[g] == s->cur || s->d->tri_comp[g] != NONE || !s->valid[g]) continue;
+                below = classify(s, g, p, n, dv);
+                if (below == 0) continue;
+                s->stamp[g] = s->cur;
+                s->front_at[g] = sample;
+                s->visited_area += s->area[g];
+                if (!vec_push(s->al, &s->visited, g)) return 0;
+                if (below == 3) {
+                    s->state[g] = 2;
+                    if (!vec_push(s->al, &s->stack, g)) return 0;
+                } else {
+                    s->state[g] = 1;
+                    if (!vec_push(s->al, &s->nfront, g)) return 0;
+                }
+            }
+        }
+    }
+    return 1;
+}
+
+typedef struct section {
+    double f;           /* perimeter or area */
+    uint32_t h;         /* significant loops */
+    double gap;         /* fraction of the outline missing (open loops) */
+    double centroid[3];
+    double ns[3];       /* orientation estimate, aligned with n; zero if none */
+} section;
+
+static int edge_record(sstate *s, uint32_t e, uint32_t segi)
+{
+    erec *r;
+    if (s->estamp[e] != s->step) {
+        if (!grow(s->al, (void **)&s->er, &s->cer, s->ner + 1, sizeof(erec))) return 0;
+        s->estamp[e] = s->step;
+        s->eslot[e] = (uint32_t)s->ner;
+        s->er[s->ner].s[0] = segi;
+        s->er[s->ner].s[1] = NONE;
+        s->ner++;
+        return 1;
+    }
+    r = &s->er[s->eslot[e]];
+    if (r->s[1] == NONE) r->s[1] = segi;
+    return 1;
+}
+
+static uint32_t other_seg(const sstate *s, uint32_t e, uint32_t from)
+{
+    const erec *r;
+    if (s->estamp[e] != s->step) return NONE;
+    r = &s->er[s->eslot[e]];
+    if (r->s[0] == from) return r->s[1];
+    if (r->s[1] == from) return r->s[0];
+    return NONE;
+}
+
+/* Cuts the front with the plane: segments, chained into loops through the
+ * edges they cross. */
+static int cross_section(sstate *s, const double *p, const double *n, mdc_sweep_measure measure,
+                         section *out)
+{
+    const mdc_mesh *m = s->m;
+    double total = 0.0, gaps = 0.0, cw = 0.0;
+    double lens[64];
+    size_t nloops = 0;
+    double loop_len_sum = 0.0;
+    memset(out, 0, sizeof *out);
+    s->nseg = 0;
+    s->ner = 0;
+    s->step++;
+    if (s->step == 0) {
+        /* the stamp wrapped: forget every old record */
+        memset(s->estamp, 0xff, m->ne * sizeof(uint32_t));
+        s->step = 1;
+    }
+    for (size_t i = 0; i < s->front.n; ++i) {
+        uint32_t t = s->front.v[i], ce[2], nce = 0;
+        double dv[3];
+        int below = classify(s, t, p, n, dv);
+        seg *sg;
+        if (below == 0 || below == 3) continue;
+        if (!grow(s->al, (void **)&s->segs, &s->cseg, s->nseg + 1, sizeof(seg))) return 0;
+        sg = &s->segs[s->nseg];
+        for (int k = 0; k < 3 && nce < 2; ++k) {
+            int k2 = (k + 1) % 3;
+            if ((dv[k] < 0.0) != (dv[k2] < 0.0)) {
+                const double *a = s->q + 3 * (size_t)m->tri[3 * (size_t)t + k];
+                const double *b = s->q + 3 * (size_t)m->tri[3 * (size_t)t + k2];
+                double w = dv[k] / (dv[k] - dv[k2]);
+                for (int c = 0; c < 3; ++c) sg->p[nce][c] = a[c] + (b[c] - a[c]) * w;
+                ce[nce++] = m->face_edge[3 * (size_t)t + k];
+            }
+        }
+        if (nce != 2) continue;
+        sg->tri = t;
+        sg->e[0] = ce[0];
+        sg->e[1] = ce[1];
+        sg->used = 0;
+        if (!edge_record(s, ce[0], (uint32_t)s->nseg) || !edge_record(s, ce[1], (uint32_t)s->nseg)) return 0;
+        s->nseg++;
+    }
+    if (!grow(s->al, (void **)&s->order, &s->corder, s->nseg + 1, sizeof(uint32_t))) return 0;
+
+    for (size_t s0 = 0; s0 < s->nseg; ++s0) {
+        size_t no = 0, head;
+        uint32_t cur, via;
+        int closed = 0;
+        double len = 0.0, area2[3] = {0, 0, 0}, nsum[3] = {0, 0, 0}, cen[3] = {0, 0, 0};
+        double ends[2][3];
+        if (s->segs[s0].used) continue;
+        /* walk backwards from s0 through e[0], then forwards through e[1]:
+         * order[] holds the loop in one consistent direction */
+        s->segs[s0].used = 1;
+        cur = (uint32_t)s0;
+        via = s->segs[s0].e[0];
+        head = s->nseg; /* build the backward part from the end of order[] */
+        for (;;) {
+            uint32_t nx = other_seg(s, via, cur);
+            if (nx == NONE) break;
+            if (nx == s0) {
+                closed = 1;
+                break;
+            }
+            if (s->segs[nx].used) break;
+            s->segs[nx].used = 1;
+            s->order[--head] = nx;
+            via = s->segs[nx].e[0] == via ? s->segs[nx].e[1] : s->segs[nx].e[0];
+            cur = nx;
+        }
+        /* move the backward part to the front of order[] */
+        for (size_t i = head; i < s->nseg; ++i) s->order[no++] = s->order[i];
+        s->order[no++] = (uint32_t)s0;
+        if (!closed) {
+            cur = (uint32_t)s0;
+            via = s->segs[s0].e[1];
+            for (;;) {
+                uint32_t nx = other_seg(s, via, cur);
+                if (nx == NONE || nx == s0 || s->segs[nx].used) break;
+                s->segs[nx].used = 1;
+                s->order[no++] = nx;
+                via = s->segs[nx].e[0] == via ? s->segs[nx].e[1] : s->segs[nx].e[0];
+                cur = nx;
+            }
+        }
+        /* measure the loop; its points in walking order */
+        for (size_t i = 0; i < no; ++i) {
+            const seg *sg = &s->segs[s->order[i]];
+            double dd[3] = {sg->p[1][0] - sg->p[0][0], sg->p[1][1] - sg->p[0][1], sg->p[1][2] - sg->p[0][2]};
+            double l = norm3(dd), c3[3];
+            len += l;
+            for (int c = 0; c < 3; ++c) cen[c] += l * 0.5 * (sg->p[0][c] + sg->p[1][c]);
+            cross3(sg->p[0], sg->p[1], c3);
+            /* orientation of the segment does not matter for |area| only
+             * if consistent; segments are oriented by their edge order, so
+             * orient each along the walk */
+            {
+                const double *a = sg->p[0], *b = sg->p[1];
+                if (i + 1 < no) {
+                    const seg *nx = &s->segs[s->order[i + 1]];
+                    if (nx->e[0] == sg->e[0] || nx->e[1] == sg->e[0]) {
+                        a = sg->p[1];
+                        b = sg->p[0];
+                    }
+                } else if (i > 0) {
+                    const seg *pv = &s->segs[s->order[i - 1]];
+                    if (pv->e[0] == sg->e[1] || pv->e[1] == sg->e[1]) {
+                        a = sg->p[1];
+                        b = sg->p[0];
+                    }
+                }
+                cross3(a, b, c3);
+                if (i == 0) memcpy(ends[0], a, sizeof ends[0]);
+                if (i + 1 == no) memcpy(ends[1], b, sizeof ends[1]);
+            }
+            for (int c = 0; c < 3; ++c) area2[c] += c3[c];
+            if (i + 1 < no || closed) {
+                double n1[3], n2[3], x[3];
+                tri_normal(s->q, m->tri + 3 * (size_t)sg->tri, n1);
+                tri_normal(s->q, m->tri + 3 * (size_t)s->segs[s->order[(i + 1) % no]].tri, n2);
+                cross3(n1, n2, x);
+                for (int c = 0; c < 3; ++c) nsum[c] += x[c];
+            }
+        }
+        if (!closed && no > 0) {
+            double dd[3] = {ends[1][0] - ends[0][0], ends[1][1] - ends[0][1], ends[1][2] - ends[0][2]};
+            gaps += norm3(dd);
+        }
+        /* each loop's n_s contribution points along n */
+        if (dot3(nsum, n) < 0) {
+            nsum[0] = -nsum[0];
+            nsum[1] = -nsum[1];
+            nsum[2] = -nsum[2];
+        }
+        if (closed)
+            for (int c = 0; c < 3; ++c) out->ns[c] += nsum[c];
+        if (measure == MDC_MEASURE_AREA) {
+            double a = 0.5 * fabs(dot3(area2, n));
+            total += a;
+            if (nloops < 64) lens[nloops] = a;
+        } else {
+            total += len;
+            if (nloops < 64) lens[nloops] = len;
+        }
+        loop_len_sum += len;
+        for (int c = 0; c < 3; ++c) out->centroid[c] += cen[c];
+        cw += len;
+        ++nloops;
+    }
+    out->f = total;
+    for (size_t i = 0; i < nloops && i < 64; ++i)
+        if (lens[i] >= 0.05 * total) out->h++;
+    if (nloops > 64) out->h += (uint32_t)(nloops - 64);
+    out->gap = loop_len_sum + gaps > 0 ? gaps / (loop_len_sum + gaps) : 0.0;
+    if (cw > 0)
+        for (int c = 0; c < 3; ++c) out->centroid[c] /= cw;
+    else
+        memcpy(out->centroid, p, sizeof out->centroid);
+    return 1;
+}
+
+/* Turns n towards ns by a bounded angle. */
+static void turn_towards(double *n, const double *ns_in, double max_turn)
+{
+    double ns[3] = {ns_in[0], ns_in[1], ns_in[2]}, c, ang, turn, perp[3], pl;
+    if (!normalize3(ns)) return;
+    c = dot3(n, ns);
+    if (c > 1.0) c = 1.0;
+    if (c < -1.0) c = -1.0;
+    ang = acos(c);
+    if (!(ang > 1e-12)) return;
+    turn = 0.5 * ang;
+    if (turn > max_turn) turn = max_turn;
+    for (int k = 0; k < 3; ++k) perp[k] = ns[k] - c * n[k];
+    pl = norm3(perp);
+    if (!(pl > 1e-15)) return;
+    for (int k = 0; k < 3; ++k) n[k] = cos(turn) * n[k] + sin(turn) * perp[k] / pl;
+    normalize3(n);
+}
+
+static double median_edge_length(const mdc__alloc *al, const mdc_mesh *m, const double *q)
+{
+    /* median by a histogram of log2 lengths refined once: O(E) */
+    size_t ne = m->ne, nb = 4096;
+    double lo = DBL_MAX, hi = 0.0, med = 0.0;
+    uint32_t *hist;
+    if (ne == 0) return 0.0;
+    for (size_t e = 0; e < ne; ++e) {
+        const double *a = q + 3 * (size_t)m->edge_v[2 * e], *b = q + 3 * (size_t)m->edge_v[2 * e + 1];
+        double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]}, l = norm3(d);
+        if (l > 0 && l < lo) lo = l;
+        if (l > hi) hi = l;
+    }
+    if (!(hi > 0.0)) return 0.0;
+    if (!(lo < hi)) return hi;
+    hist = (uint32_t *)mdc__calloc_array(al, nb, sizeof(uint32_t));
+    if (!hist) return 0.5 * (lo + hi);
+    {
+        double llo = log(lo), span = log(hi) - llo;
+        size_t acc = 0;
+        for (size_t e = 0; e < ne; ++e) {
+            const double *a = q + 3 * (size_t)m->edge_v[2 * e], *b = q + 3 * (size_t)m->edge_v[2 * e + 1];
+            double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]}, l = norm3(d);
+            size_t bin = l > 0 ? (size_t)((log(l) - llo) / span * (double)(nb - 1)) : 0;
+            if (bin >= nb) bin = nb - 1;
+            hist[bin]++;
+        }
+        for (size_t i = 0; i < nb; ++i) {
+            acc += hist[i];
+            if (acc * 2 >= ne) {
+                med = exp(llo + span * ((double)i + 0.5) / (double)(nb - 1));
+                break;
+            }
+        }
+    }
+    mdc__free(al, hist);
+    return med;
+}
+
+static int add_component(sstate *s, uint32_t branch, double t0, double t1)
+{
+    if (s->ncomp == s->ccomp) {
+        size_t c = s->ccomp, cc;
+        cc = c;
+        if (!grow(s->al, (void **)&s->comp_branch, &cc, s->ncomp + 1, sizeof(uint32_t))) return 0;
+        cc = c;
+        if (!grow(s->al, (void **)&s->comp_t0, &cc, s->ncomp + 1, sizeof(double))) return 0;
+        cc = c;
+        if (!grow(s->al, (void **)&s->comp_t1, &cc, s->ncomp + 1, sizeof(double))) return 0;
+        s->ccomp = cc;
+    }
+    s->comp_branch[s->ncomp] = branch;
+    s->comp_t0[s->ncomp] = t0;
+    s->comp_t1[s->ncomp] = t1;
+    s->ncomp++;
+    return 1;
+}
+
+/* Sweeps branch b. Returns 0 when memory ran out. */
+static int sweep_branch(sstate *s, uint32_t b)
+{
+    mdc_decomp *d = s->d;
+    const mdc_mesh *m = s->m;
+    const mdc__skel *sk = &d->skel;
+    const mdc__branches *br = &d->br;
+    const mdc_decomp_params *pp = &d->params;
+    uint32_t leaf = br->leaf[b], seedt = NONE;
+    double n[3], p[3], seed_d = DBL_MAX, t = 0.0, budget;
+    const double *lp = sk->npos + 3 * (size_t)leaf, *ep = sk->npos + 3 * (size_t)br->end[b];
+    size_t max_steps = 4 * (size_t)m->nf + 1000, nsteps = 0;
+    uint32_t sample = 0;
+
+    s->ns = 0;
+    s->front.n = 0;
+    s->visited.n = 0;
+    s->visited_area = 0.0;
+    s->cur++;
+
+    /* initial normal: along the first edge that has length */
+    n[0] = n[1] = n[2] = 0.0;
+    for (uint32_t i = br->vert_off[b] + 1; i < br->vert_off[b + 1]; ++i) {
+        const double *x = sk->npos + 3 * (size_t)br->verts[i];
+        double dd[3] = {x[0] - lp[0], x[1] - lp[1], x[2] - lp[2]};
+        if (normalize3(dd)) {
+            memcpy(n, dd, sizeof n);
+            break;
+        }
+    }
+    if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0) return 1;
+
+    /* seed: the unassigned triangle of the branch's ATLs lying furthest
+     * behind the plane through the leaf, preferring the first edges */
+    for (uint32_t i = br->edge_off[b]; i < br->edge_off[b + 1] && seedt == NONE; ++i) {
+        uint32_t e = br->edges[i];
+        for (uint32_t j = sk->atl_off[e]; j < sk->atl_off[e + 1]; ++j) {
+            uint32_t tt = sk->atl[j];
+            double dv[3], mn;
+            if (d->tri_comp[tt] != NONE || !s->valid[tt]) continue;
+            classify(s, tt, lp, n, dv);
+            mn = dv[0] < dv[1] ? (dv[0] < dv[2] ? dv[0] : dv[2]) : (dv[1] < dv[2] ? dv[1] : dv[2]);
+            if (mn < seed_d || (mn == seed_d && tt < seedt)) {
+                seed_d = mn;
+                seedt = tt;
+            }
+        }
+    }
+    if (seedt == NONE) return 1;
+    /* the plane starts at the seed's lowest vertex */
+    for (int c = 0; c < 3; ++c) p[c] = lp[c] + seed_d * n[c];
+    s->stamp[seedt] = s->cur;
+    s->front_at[seedt] = 0;
+    s->state[seedt] = 1;
+    s->visited_area = s->area[seedt];
+    if (!vec_push(s->al, &s->front, seedt) || !vec_push(s->al, &s->visited, seedt)) return 0;
+    budget = 4.0 * br->weight[b] + 1e-300;
+    if (!push_sample(s, 0.0, 0.0, 0, 0.0, p, n)) return 0;
+
+    while (s->front.n > 0 && nsteps++ < max_steps) {
+        double delta = DBL_MAX;
+        section sec;
+        /* 1. advance the plane */
+        if (pp->advance == MDC_ADVANCE_FIXED) {
+            delta = pp->fixed_step * s->median_edge;
+        } else {
+            for (size_t i = 0; i < s->front.n; ++i) {
+                double dv[3];
+                classify(s, s->front.v[i], p, n, dv);
+                for (int k = 0; k < 3; ++k)
+                    if (dv[k] > 0.0 && dv[k] < delta) delta = dv[k];
+            }
+            if (delta == DBL_MAX) delta = 1e-9 * (s->median_edge > 0 ? s->median_edge : 1.0);
+        }
+        if (!(delta > 0.0)) delta = 1e-9;
+        for (int c = 0; c < 3; ++c) p[c] += delta * n[c];
+        t += delta;
+        ++sample;
+
+        /* 2. the front moves: wholly-below triangles are swept, their and
+         * the front's unassigned neighbours with a vertex below join */
+        s->nfront.n = 0;
+        for (size_t i = 0; i < s->front.n; ++i) {
+            uint32_t tt = s->front.v[i];
+            double dv[3];
+            int below = classify(s, tt, p, n, dv);
+            if (below == 3) s->state[tt] = 2;
+            else if (!vec_push(s->al, &s->nfront, tt)) return 0;
+            if (!reach_neighbours(s, tt, p, n, sample)) return 0;
+        }
+        {
+            vec32 tmp = s->front;
+            s->front = s->nfront;
+            s->nfront = tmp;
+        }
+        /* 3. the cross-section */
+        if (!cross_section(s, p, n, pp->measure, &sec)) return 0;
+        if (!push_sample(s, t, sec.f, sec.h, sec.gap, sec.centroid, n)) return 0;
+
+        /* 4. orientation: towards the natural axis of the volume, bounded */
+        if (sec.ns[0] != 0.0 || sec.ns[1] != 0.0 || sec.ns[2] != 0.0) {
+            double max_turn = pp->max_turn_degrees * PI / 180.0;
+            double step_frac = s->median_edge > 0 ? delta / s->median_edge : 1.0;
+            if (step_frac < 1.0) max_turn *= step_frac;
+            turn_towards(n, sec.ns, max_turn);
+            /* keep the plane through the section's centre */
+            if (sec.f > 0) memcpy(p, sec.centroid, sizeof p);
+        }
+
+        /* 5. stop: the branch is done when its end is behind the plane, or
+         * the sweep has covered far more than the branch's own surface */
+        {
+            double de[3] = {ep[0] - p[0], ep[1] - p[1], ep[2] - p[2]};
+            if (dot3(de, n) < 0.0 && t > 0.5 * br->length[b]) break;
+        }
+        if (s->visited_area > budget) break;
+    }
+    return 1;
+}
+
+/* Turns the profile of branch b into components. */
+static int extract(sstate *s, uint32_t b, double *scratch_d, uint32_t *cuts, uint32_t *kinds)
+{
+    mdc_decomp *d = s->d;
+    mdc__crit_params cp;
+    size_t nc;
+    uint32_t prev = 0;
+    cp.measure = d->params.measure;
+    cp.smoothing = d->params.smoothing;
+    cp.smoothing_width = d->params.smoothing_width;
+    cp.jump = d->params.critical_jump;
+    cp.noise = d->params.noise_threshold;
+    nc = mdc__critical_points(&cp, s->st, s->sf, s->sh, s->sg, s->ns, s->sfs, cuts, kinds, scratch_d);
+    for (size_t j = 0; j < nc; ++j) {
+        uint32_t c = cuts[j], id = (uint32_t)s->ncomp;
+        size_t count = 0;
+        for (size_t i = 0; i < s->visited.n; ++i) {
+            uint32_t tt = s->visited.v[i];
+            if (d->tri_comp[tt] == NONE && s->front_at[tt] <= c) {
+                d->tri_comp[tt] = id;
+                ++count;
+            }
+        }
+        if (count == 0) continue;
+        if (!add_component(s, b, s->st[prev], s->st[c])) return 0;
+        prev = c;
+    }
+    /* mark the critical samples for the diagnostics */
+    for (size_t i = 0; i < s->ns; ++i) kinds[s->ns + i] = 0;
+    for (size_t j = 0; j < nc; ++j) kinds[s->ns + cuts[j]] = kinds[j];
+    return 1;
+}
+
+static int save_samples(sstate *s, const uint32_t *crit)
+{
+    mdc_decomp *d = s->d;
+    for (size_t i = 0; i < s->ns; ++i) {
+        mdc_sweep_sample smp;
+        double dir[3];
+        memset(&smp, 0, sizeof smp);
+        smp.t = s->st[i] / d->frame.scale;
+        if (d->params.measure == MDC_MEASURE_AREA) {
+            smp.f = s->sf[i] / (d->frame.scale * d->frame.scale);
+            smp.f_smooth = s->sfs[i] / (d->frame.scale * d->frame.scale);
+        } else {
+            smp.f = s->sf[i] / d->frame.scale;
+            smp.f_smooth = s->sfs[i] / d->frame.scale;
+        }
+        smp.h = s->sh[i];
+        smp.critical = crit[i];
+        mdc__frame_unapply(&d->frame, s->sp + 3 * i, smp.point);
+        memcpy(dir, s->sn + 3 * i, sizeof dir);
+        memcpy(smp.normal, dir, sizeof dir);
+        if (!mdc__buf_append(s->al, &s->all, &smp, sizeof smp)) return 0;
+    }
+    return 1;
+}
+
+static void sstate_free(sstate *s)
+{
+    const mdc__alloc *al = s->al;
+    void *a[] = {s->stamp, s->front_at, s->state, s->valid, s->area, s->estamp, s->eslot, s->er,
+                 s->segs, s->order, s->front.v, s->nfront.v, s->stack.v, s->visited.v, s->st,
+                 s->sf, s->sg, s->sp, s->sn, s->sfs, s->sh, s->comp_branch, s->comp_t0, s->comp_t1};
+    for (size_t i = 0; i < sizeof a / sizeof a[0]; ++i) mdc__free(al, a[i]);
+    mdc__buf_free(al, &s->all);
+}
+
+mdc_status mdc__sweep_all(mdc_decomp *d, const mdc__progress *prog, mdc_diag *diag)
+{
+    const mdc__alloc *al = &d->alloc;
+    const mdc_mesh *m = d->mesh;
+    sstate s;
+    double *scratch_d = NULL;
+    uint32_t *cuts = NULL, *kinds = NULL;
+    size_t cscratch = 0;
+    mdc_status st = MDC_ERROR_OUT_OF_MEMORY;
+
+    memset(&s, 0, sizeof s);
+    s.d = d;
+    s.m = m;
+    s.q = d->q;
+    s.al = al;
+    d->tri_comp = (uint32_t *)mdc__malloc_array(al, m->nf ? m->nf : 1, sizeof(uint32_t));
+    s.stamp = (uint32_t *)mdc__calloc_array(al, m->nf ? m->nf : 1, sizeof(uint32_t));
+    s.front_at = (uint32_t *)mdc__malloc_array(al, m->nf ? m->nf : 1, sizeof(uint32_t));
+    s.state = (uint8_t *)mdc__calloc_array(al, m->nf ? m->nf : 1, 1);
+    s.valid = (uint8_t *)mdc__malloc_array(al, m->nf ? m->nf : 1, 1);
+    s.area = (double *)mdc__malloc_array(al, m->nf ? m->nf : 1, sizeof(double));
+    s.estamp = (uint32_t *)mdc__malloc_array(al, m->ne ? m->ne : 1, sizeof(uint32_t));
+    s.eslot = (uint32_t *)mdc__malloc_array(al, m->ne ? m->ne : 1, sizeof(uint32_t));
+    d->sw.sample_off = (uint32_t *)mdc__calloc_array(al, d->br.nb + 1, sizeof(uint32_t));
+    if (!d->tri_comp || !s.stamp || !s.front_at || !s.state || !s.valid || !s.area || !s.estamp ||
+        !s.eslot || !d->sw.sample_off)
+        goto done;
+    memset(d->tri_comp, 0xff, (m->nf ? m->nf : 1) * sizeof(uint32_t));
+    memset(s.estamp, 0xff, (m->ne ? m->ne : 1) * sizeof(uint32_t));
+    for (size_t t = 0; t < m->nf; ++t) {
+        const uint32_t *tv = m->tri + 3 * t;
+        s.valid[t] = (uint8_t)(tv[0] != tv[1] && tv[1] != tv[2] && tv[0] != tv[2]);
+        s.area[t] = tri_area(d->q, tv);
+    }
+    s.median_edge = median_edge_length(al, m, d->q);
+    s.step = 0;
+
+    for (size_t b = 0; b < d->br.nb; ++b) {
+        if (mdc__report(prog, MDC_STAGE_SWEEP, d->br.nb ? (double)b / (double)d->br.nb : 1.0)) {
+            st = MDC_ERROR_CANCELLED;
+            goto done;
+        }
+        if (!sweep_branch(&s, (uint32_t)b)) goto done;
+        if (s.ns > 0) {
+            if (s.ns * 2 > cscratch) {
+                size_t nc = s.ns * 2;
+                double *a = (double *)mdc__realloc_array(al, scratch_d, nc, 4 * sizeof(double));
+                uint32_t *c1, *c2;
+                if (!a) goto done;
+                scratch_d = a;
+                c1 = (uint32_t *)mdc__realloc_array(al, cuts, nc, sizeof(uint32_t));
+                if (!c1) goto done;
+                cuts = c1;
+                c2 = (uint32_t *)mdc__realloc_array(al, kinds, nc, sizeof(uint32_t));
+                if (!c2) goto done;
+                kinds = c2;
+                cscratch = nc;
+            }
+            if (!extract(&s, (uint32_t)b, scratch_d, cuts, kinds)) goto done;
+            if (!save_samples(&s, kinds + s.ns)) goto done;
+        }
+        d->sw.sample_off[b + 1] = (uint32_t)(s.all.size / sizeof(mdc_sweep_sample));
+    }
+    d->sw.nsamples = s.all.size / sizeof(mdc_sweep_sample);
+    d->sw.samples = (mdc_sweep_sample *)s.all.data;
+    s.all.data = NULL;
+    s.all.size = s.all.cap = 0;
+    /* hand the component table over */
+    d->ncomp = s.ncomp;
+    d->comp = (mdc_component_info *)mdc__calloc_array(al, s.ncomp ? s.ncomp : 1, sizeof(mdc_component_info));
+    if (!d->comp) goto done;
+    for (size_t c = 0; c < s.ncomp; ++c) {
+        d->comp[c].branch = s.comp_branch[c];
+        d->comp[c].t_begin = s.comp_t0[c] / d->frame.scale;
+        d->comp[c].t_end = s.comp_t1[c] / d->frame.scale;
+    }
+    st = MDC_OK;
+done:
+    mdc__free(al, scratch_d);
+    mdc__free(al, cuts);
+    mdc__free(al, kinds);
+    sstate_free(&s);
+    if (st == MDC_ERROR_CANCELLED) return mdc__fail_simple(diag, st, "cancelled during the sweep");
+    if (st != MDC_OK) return mdc__fail_simple(diag, st, "out of memory during the sweep");
+    (void)mdc__report(prog, MDC_STAGE_SWEEP, 1.0);
+    return MDC_OK;
+}

@@ -1,0 +1,38 @@
+/* Stages 4 and 5 (paper sec. 6): plane sweep along the branches, critical
+ * points, and components. */
+#ifndef MDC_SWEEP_H
+#define MDC_SWEEP_H
+
+#include "decomp.h"
+
+/* Sweeps every branch in peeling order, extracting components between
+ * consecutive critical points; fills d->sw, d->tri_comp and the list of
+ * components made so far. */
+mdc_status mdc__sweep_all(mdc_decomp *d, const mdc__progress *prog, mdc_diag *diag);
+
+/* Turns what the sweep left unassigned into components by connectivity,
+ * merges components below the size threshold, numbers components by their
+ * lowest input face and builds the per-input-face results. */
+mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_diag *diag);
+
+/* The critical-point analysis of one profile, on its own so that tests can
+ * feed it synthetic profiles. t, f and h have n samples (t increasing);
+ * gap is the fraction of the cross-section's outline that crosses already
+ * assigned surface (may be NULL). Writes the smoothed profile to f_smooth
+ * (n entries) and the cut sample indices, increasing, to cuts (at most n);
+ * kinds[i] receives 1 (geometry) or 2 (topology) for each cut. Returns the
+ * number of cuts. `stopped` receives nonzero when the profile enters a much
+ * larger part, after which the branch's sweep means nothing. */
+typedef struct mdc__crit_params {
+    mdc_sweep_measure measure;
+    mdc_smoothing smoothing;
+    uint32_t smoothing_width;
+    double jump;      /* relative change of F that is a real change */
+    double noise;     /* relative noise floor of F */
+} mdc__crit_params;
+
+size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const double *f,
+                            const uint32_t *h, const double *gap, size_t n, double *f_smooth,
+                            uint32_t *cuts, uint32_t *kinds, double *scratch);
+
+#endif /* MDC_SWEEP_H */
