@@ -7,3 +7,16 @@ function(mdc_add_example name)
     target_link_libraries(${name} PRIVATE m)
   endif()
 endfunction()
+
+# Support code the examples share: SVG profile plots, PNG pictures of
+# meshes, --view/--size parsing. Use with
+# target_link_libraries(NAME PRIVATE mdc_examples_support).
+add_library(mdc_examples_support STATIC support/plot.c support/picture.c)
+target_include_directories(mdc_examples_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_options(mdc_examples_support PRIVATE ${MDC_WARNINGS})
+target_link_libraries(mdc_examples_support PUBLIC meshdecomp)
+if(MDC_LIBM)
+  target_link_libraries(mdc_examples_support PUBLIC m)
+endif()
+
+mdc_add_example(segcompare)

@@ -37,6 +37,7 @@ mdc_add_test(skeleton)
 
 # ---- segmentation metrics ----
 mdc_add_test(metrics)
+add_subdirectory(quality)
 
 # ---- pictures ----
 mdc_add_test(png)
@@ -45,3 +46,12 @@ find_program(MDC_PNGCHECK pngcheck)
 # exits 77 (skipped) when pngcheck is not installed
 add_test(NAME png_pngcheck COMMAND test_png --pngcheck "${MDC_PNGCHECK}")
 set_tests_properties(png_pngcheck PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+if(TARGET mdc_examples_support)
+  # the support library links the shared library, so this test does too
+  mdc_add_test(plot SHARED)
+  target_link_libraries(test_plot PRIVATE mdc_examples_support)
+  find_program(MDC_XMLLINT xmllint)
+  # exits 77 (skipped) when xmllint is not installed
+  add_test(NAME plot_xmllint COMMAND test_plot --xmllint "${MDC_XMLLINT}")
+  set_tests_properties(plot_xmllint PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
