@@ -18,5 +18,3 @@ target_link_libraries(mdc_examples_support PUBLIC meshdecomp)
 if(MDC_LIBM)
   target_link_libraries(mdc_examples_support PUBLIC m)
 endif()
-
-mdc_add_example(segcompare)
