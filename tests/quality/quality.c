@@ -1,0 +1,559 @@
+/* quality: runs decomposers over every synthetic shape and every PSB model
+ * available and scores them with the benchmark metrics: against the shape's
+ * ground-truth parts, and against the mean over a PSB model's humans.
+ *
+ *   quality [--decomposer NAME]... [--faces N[,N...]] [--seed S]
+ *           [--shapes NAME[,NAME...]] [--psb-dir DIR] [--no-psb] [--no-shapes]
+ *           [--max-ri X] [--max-ri-mean X] [--psb-ri-mean LO:HI]
+ *           [--shapes-ri-mean LO:HI] [--exact-parts] [--require-psb]
+ *           [--json] [--list]
+ *
+ * Thresholds make it a test: any one missed prints a FAIL line on stderr
+ * and the exit status is 1. Public API only. */
+#include "qcommon.h"
+
+#include "meshdecomp/meshdecomp_experimental.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+/* ---- decomposers ---------------------------------------------------------- */
+
+/* A decomposer writes one label per input face of the mesh. */
+typedef mdc_status (*decomposer_fn)(const mdc_mesh *mesh, uint32_t *labels, mdc_diag *diag);
+
+typedef struct decomposer {
+    const char *name;
+    decomposer_fn fn;
+    const char *about;
+} decomposer;
+
+static mdc_status decompose_one(const mdc_mesh *mesh, uint32_t *labels, mdc_diag *diag)
+{
+    (void)diag;
+    memset(labels, 0, mdc_mesh_input_face_count(mesh) * sizeof *labels);
+    return MDC_OK;
+}
+
+static mdc_status decompose_parts(const mdc_mesh *mesh, uint32_t *labels, mdc_diag *diag)
+{
+    const uint32_t *rep = mdc_mesh_input_face_map(mesh), *part = mdc_mesh_triangle_parts(mesh);
+    (void)diag;
+    for (size_t f = 0; f < mdc_mesh_input_face_count(mesh); ++f)
+        labels[f] = rep[f] == MDC_MESH_NONE ? 0 : part[rep[f]];
+    return MDC_OK;
+}
+
+/* The library's decomposer with its default parameters. */
+static mdc_status decompose_li2001(const mdc_mesh *mesh, uint32_t *labels, mdc_diag *diag)
+{
+    mdc_decomp *dc = NULL;
+    const uint32_t *l;
+    mdc_status st = mdc_decompose(mesh, NULL, &dc, diag);
+    if (st != MDC_OK) return st;
+    l = mdc_decomp_face_labels(dc);
+    if (l) memcpy(labels, l, mdc_mesh_input_face_count(mesh) * sizeof *labels);
+    else memset(labels, 0, mdc_mesh_input_face_count(mesh) * sizeof *labels);
+    mdc_decomp_free(dc);
+    return MDC_OK;
+}
+
+/* The decomposers this harness knows. A new one is one line here (and, for
+ * one that is not a plain function yet, a small adapter above). */
+static const decomposer decomposers[] = {
+    {"one", decompose_one, "every face in one segment"},
+    {"parts", decompose_parts, "one segment per connected part"},
+    {"li2001", decompose_li2001, "mdc_decompose with default parameters"},
+};
+#define DECOMPOSER_COUNT (sizeof decomposers / sizeof decomposers[0])
+
+/* ---- results -------------------------------------------------------------- */
+
+typedef struct row {
+    char group[8];  /* "shape" or "psb" */
+    char name[64];
+    size_t faces;
+    uint32_t expected, found;
+    double ri, hd, cd;
+    double seconds; /* decomposer time */
+} row;
+
+typedef struct rows {
+    row *v;
+    size_t n, cap;
+} rows;
+
+static row *rows_add(rows *r)
+{
+    if (r->n == r->cap) {
+        size_t cap = r->cap ? 2 * r->cap : 64;
+        row *v = (row *)realloc(r->v, cap * sizeof *v);
+        if (!v) return NULL;
+        r->v = v;
+        r->cap = cap;
+    }
+    memset(&r->v[r->n], 0, sizeof r->v[0]);
+    return &r->v[r->n++];
+}
+
+typedef struct means {
+    size_t n, ncd;
+    double ri, hd, cd;
+} means;
+
+static means means_of(const rows *r, const char *group)
+{
+    means m;
+    memset(&m, 0, sizeof m);
+    for (size_t i = 0; i < r->n; ++i) {
+        if (strcmp(r->v[i].group, group) != 0) continue;
+        m.ri += r->v[i].ri;
+        m.hd += r->v[i].hd;
+        if (!isnan(r->v[i].cd)) {
+            m.cd += r->v[i].cd;
+            m.ncd++;
+        }
+        m.n++;
+    }
+    m.ri = m.n ? m.ri / (double)m.n : NAN;
+    m.hd = m.n ? m.hd / (double)m.n : NAN;
+    m.cd = m.ncd ? m.cd / (double)m.ncd : NAN;
+    return m;
+}
+
+/* ---- options -------------------------------------------------------------- */
+
+typedef struct options {
+    int use[DECOMPOSER_COUNT];
+    uint64_t faces[16];
+    size_t nfaces;
+    uint64_t seed;
+    const char *shapes; /* comma list or NULL: all */
+    const char *psb_dir;
+    int psb, run_shapes, json, exact_parts, require_psb;
+    double max_ri, max_ri_mean;
+    double psb_lo, psb_hi, shapes_lo, shapes_hi;
+} options;
+
+static void usage(FILE *f)
+{
+    fputs("usage: quality [options]\n"
+          "  --decomposer NAME    run this decomposer (repeatable; default: all)\n"
+          "  --faces N[,N...]     synthetic shape sizes in triangles (default 10000)\n"
+          "  --seed S             shape pose seed (default 0: canonical pose)\n"
+          "  --shapes A,B,...     only these shapes (default: every shape)\n"
+          "  --psb-dir DIR        PSB models and seg/ (default ../shared/data/meshes)\n"
+          "  --no-psb, --no-shapes\n"
+          "  --max-ri X           fail when a row's RI exceeds X\n"
+          "  --max-ri-mean X      fail when a group's mean RI exceeds X\n"
+          "  --psb-ri-mean LO:HI  fail unless the PSB mean RI lies in [LO, HI]\n"
+          "  --shapes-ri-mean LO:HI  the same for the synthetic shapes\n"
+          "  --exact-parts        fail when a shape's found parts differ from expected\n"
+          "  --require-psb        fail when no PSB model is found (default: skip)\n"
+          "  --json               one JSON object instead of the table\n"
+          "  --list               list decomposers and shapes, then exit\n",
+          f);
+}
+
+static int parse_double(const char *s, double *out)
+{
+    char *e;
+    double x = strtod(s, &e);
+    if (e == s || *e != '\0' || !isfinite(x)) return 0;
+    *out = x;
+    return 1;
+}
+
+static int parse_range(const char *s, double *lo, double *hi)
+{
+    char buf[128];
+    char *colon;
+    if (strlen(s) >= sizeof buf) return 0;
+    strcpy(buf, s);
+    colon = strchr(buf, ':');
+    if (!colon) return 0;
+    *colon = '\0';
+    return parse_double(buf, lo) && parse_double(colon + 1, hi) && *lo <= *hi;
+}
+
+static int parse_faces(const char *s, options *o)
+{
+    o->nfaces = 0;
+    while (*s) {
+        char *e;
+        unsigned long long x = strtoull(s, &e, 10);
+        if (e == s || (*e != ',' && *e != '\0') || x == 0 || o->nfaces == 16) return 0;
+        o->faces[o->nfaces++] = x;
+        s = *e ? e + 1 : e;
+    }
+    return o->nfaces > 0;
+}
+
+static int in_list(const char *list, const char *name)
+{
+    size_t n = strlen(name);
+    const char *p = list;
+    while (*p) {
+        const char *e = strchr(p, ',');
+        size_t len = e ? (size_t)(e - p) : strlen(p);
+        if (len == n && strncmp(p, name, n) == 0) return 1;
+        if (!e) break;
+        p = e + 1;
+    }
+    return 0;
+}
+
+/* ---- running -------------------------------------------------------------- */
+
+static double now(void)
+{
+    struct timespec ts;
+    if (timespec_get(&ts, TIME_UTC) != TIME_UTC) return 0.0;
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Runs one decomposer on `mesh` and scores it against refs; fills r. */
+static int score(const decomposer *dc, const mdc_mesh *mesh, const uint32_t *const *refs,
+                 size_t nref, row *r, char *err, size_t err_size)
+{
+    size_t n = mdc_mesh_input_face_count(mesh);
+    uint32_t *labels = (uint32_t *)calloc(n ? n : 1, sizeof *labels);
+    mdc_seg_metrics mean;
+    mdc_diag d;
+    mdc_status st;
+    double t0;
+    if (!labels) {
+        snprintf(err, err_size, "out of memory");
+        return 0;
+    }
+    t0 = now();
+    st = dc->fn(mesh, labels, &d);
+    r->seconds = now() - t0;
+    if (st != MDC_OK) {
+        snprintf(err, err_size, "decomposer %s: %s", dc->name, d.message);
+        free(labels);
+        return 0;
+    }
+    mean.struct_size = sizeof mean;
+    st = mdc_seg_compare_many(mesh, labels, refs, nref, NULL, &mean, &d);
+    free(labels);
+    if (st != MDC_OK) {
+        snprintf(err, err_size, "metrics: %s", d.message);
+        return 0;
+    }
+    r->faces = n;
+    r->found = mean.test_segments;
+    r->expected = mean.ref_segments;
+    r->ri = mean.rand_index;
+    r->hd = mean.hamming;
+    r->cd = mean.cut_discrepancy;
+    return 1;
+}
+
+static int run_shapes(const decomposer *dc, const options *o, rows *out, size_t *expected_rows,
+                      char *err, size_t err_size)
+{
+    for (size_t k = 0; k < o->nfaces; ++k)
+        for (size_t i = 0; i < mdc_shape_count(); ++i) {
+            mdc_shape_info info;
+            mdc_shape_params sp;
+            mdc_shape *shape = NULL;
+            mdc_mesh_params mp;
+            mdc_mesh *mesh = NULL;
+            mdc_diag d;
+            const uint32_t *refs[1];
+            row *r;
+            int ok;
+            info.struct_size = sizeof info;
+            if (mdc_shape_get_info(i, &info) != MDC_OK) {
+                snprintf(err, err_size, "shape %zu: no info", i);
+                return 0;
+            }
+            if (o->shapes && !in_list(o->shapes, info.name)) continue;
+            ++*expected_rows;
+            MDC_SHAPE_PARAMS_INIT(&sp);
+            sp.target_faces = o->faces[k];
+            sp.seed = o->seed;
+            if (mdc_shape_generate(info.name, &sp, &shape, &d) != MDC_OK) {
+                snprintf(err, err_size, "shape %s at %llu faces: %s", info.name,
+                         (unsigned long long)o->faces[k], d.message);
+                return 0;
+            }
+            MDC_MESH_PARAMS_INIT(&mp);
+            mp.cleanup = 0; /* triangle i of the mesh is triangle i of the shape */
+            if (mdc_mesh_create(shape->positions, MDC_FLOAT64, shape->vertex_count, 0,
+                                shape->triangles, shape->triangle_count, &mp, &mesh, &d) != MDC_OK) {
+                snprintf(err, err_size, "shape %s: mesh: %s", info.name, d.message);
+                mdc_shape_free(shape);
+                return 0;
+            }
+            r = rows_add(out);
+            refs[0] = shape->labels;
+            ok = r != NULL;
+            if (ok) {
+                strcpy(r->group, "shape");
+                snprintf(r->name, sizeof r->name, "%s", shape->name);
+                ok = score(dc, mesh, refs, 1, r, err, err_size);
+                r->expected = shape->part_count;
+            } else {
+                snprintf(err, err_size, "out of memory");
+            }
+            mdc_mesh_free(mesh);
+            mdc_shape_free(shape);
+            if (!ok) return 0;
+        }
+    return 1;
+}
+
+static int run_psb(const decomposer *dc, const options *o, rows *out, char *err, size_t err_size)
+{
+    for (size_t i = 0; i < psb_model_count(); ++i) {
+        psb_model pm;
+        row *r;
+        int got = psb_load(o->psb_dir, psb_model_name(i), &pm, err, err_size), ok;
+        if (got == 0) continue;
+        if (got < 0) return 0;
+        r = rows_add(out);
+        ok = r != NULL;
+        if (ok) {
+            strcpy(r->group, "psb");
+            snprintf(r->name, sizeof r->name, "%s", pm.name);
+            ok = score(dc, pm.mesh, (const uint32_t *const *)pm.humans, pm.human_count, r, err,
+                       err_size);
+        } else {
+            snprintf(err, err_size, "out of memory");
+        }
+        psb_free(&pm);
+        if (!ok) return 0;
+    }
+    return 1;
+}
+
+/* ---- output --------------------------------------------------------------- */
+
+static void print_num(double x, int json)
+{
+    if (json) {
+        if (isnan(x)) printf("null");
+        else printf("%.6f", x);
+    } else {
+        if (isnan(x)) printf(" %8s", "-");
+        else printf(" %8.4f", x);
+    }
+}
+
+static void print_table(const decomposer *dc, const rows *r)
+{
+    const char *groups[2] = {"shape", "psb"};
+    printf("decomposer %s (%s)\n", dc->name, dc->about);
+    printf("%-6s %-16s %8s %8s %6s %8s %8s %8s\n", "group", "name", "faces", "expected", "found",
+           "RI", "HD", "CD");
+    for (int g = 0; g < 2; ++g) {
+        means m = means_of(r, groups[g]);
+        if (m.n == 0) continue;
+        for (size_t i = 0; i < r->n; ++i) {
+            const row *x = &r->v[i];
+            if (strcmp(x->group, groups[g]) != 0) continue;
+            printf("%-6s %-16s %8zu %8u %6u", x->group, x->name, x->faces, (unsigned)x->expected,
+                   (unsigned)x->found);
+            print_num(x->ri, 0);
+            print_num(x->hd, 0);
+            print_num(x->cd, 0);
+            printf("\n");
+        }
+        printf("%-6s %-16s %8s %8s %6s", "mean", g == 0 ? "shapes" : "psb", "", "", "");
+        print_num(m.ri, 0);
+        print_num(m.hd, 0);
+        print_num(m.cd, 0);
+        printf("   (%zu rows)\n", m.n);
+    }
+}
+
+static void print_json(const decomposer *dc, const rows *r, int first)
+{
+    const char *groups[2] = {"shape", "psb"};
+    printf("%s\n  {\"decomposer\": ", first ? "" : ",");
+    json_string(stdout, dc->name);
+    printf(", \"rows\": [");
+    for (size_t i = 0; i < r->n; ++i) {
+        const row *x = &r->v[i];
+        printf("%s\n    {\"group\": \"%s\", \"name\": ", i ? "," : "", x->group);
+        json_string(stdout, x->name);
+        printf(", \"faces\": %zu, \"expected\": %u, \"found\": %u, \"RI\": ", x->faces,
+               (unsigned)x->expected, (unsigned)x->found);
+        print_num(x->ri, 1);
+        printf(", \"HD\": ");
+        print_num(x->hd, 1);
+        printf(", \"CD\": ");
+        print_num(x->cd, 1);
+        printf(", \"seconds\": %.4f}", x->seconds);
+    }
+    printf("],\n   \"means\": {");
+    for (int g = 0; g < 2; ++g) {
+        means m = means_of(r, groups[g]);
+        printf("%s\"%s\": {\"rows\": %zu, \"RI\": ", g ? ", " : "", g == 0 ? "shapes" : "psb", m.n);
+        print_num(m.ri, 1);
+        printf(", \"HD\": ");
+        print_num(m.hd, 1);
+        printf(", \"CD\": ");
+        print_num(m.cd, 1);
+        printf("}");
+    }
+    printf("}}");
+}
+
+/* ---- thresholds ----------------------------------------------------------- */
+
+static int check(const decomposer *dc, const options *o, const rows *r)
+{
+    int failures = 0;
+    means ms = means_of(r, "shape"), mp = means_of(r, "psb");
+    for (size_t i = 0; i < r->n; ++i) {
+        const row *x = &r->v[i];
+        if (x->ri > o->max_ri) {
+            fprintf(stderr, "FAIL %s: %s %s: RI %.4f > %.4f\n", dc->name, x->group, x->name, x->ri,
+                    o->max_ri);
+            ++failures;
+        }
+        if (o->exact_parts && strcmp(x->group, "shape") == 0 && x->found != x->expected) {
+            fprintf(stderr, "FAIL %s: shape %s (%zu faces): found %u parts, expected %u\n",
+                    dc->name, x->name, x->faces, (unsigned)x->found, (unsigned)x->expected);
+            ++failures;
+        }
+    }
+    if (ms.n && ms.ri > o->max_ri_mean) {
+        fprintf(stderr, "FAIL %s: shapes mean RI %.4f > %.4f\n", dc->name, ms.ri, o->max_ri_mean);
+        ++failures;
+    }
+    if (mp.n && mp.ri > o->max_ri_mean) {
+        fprintf(stderr, "FAIL %s: psb mean RI %.4f > %.4f\n", dc->name, mp.ri, o->max_ri_mean);
+        ++failures;
+    }
+    if (ms.n && !(ms.ri >= o->shapes_lo && ms.ri <= o->shapes_hi)) {
+        fprintf(stderr, "FAIL %s: shapes mean RI %.4f outside [%.4f, %.4f]\n", dc->name, ms.ri,
+                o->shapes_lo, o->shapes_hi);
+        ++failures;
+    }
+    if (mp.n && !(mp.ri >= o->psb_lo && mp.ri <= o->psb_hi)) {
+        fprintf(stderr, "FAIL %s: psb mean RI %.4f outside [%.4f, %.4f]\n", dc->name, mp.ri,
+                o->psb_lo, o->psb_hi);
+        ++failures;
+    }
+    if (o->psb && mp.n == 0 && o->require_psb) {
+        fprintf(stderr, "FAIL %s: no PSB model in %s\n", dc->name, o->psb_dir);
+        ++failures;
+    }
+    return failures;
+}
+
+int main(int argc, char **argv)
+{
+    options o;
+    int any_use = 0, failures = 0, first = 1, list = 0;
+    char err[1024];
+
+    memset(&o, 0, sizeof o);
+    o.faces[0] = 10000;
+    o.nfaces = 1;
+    o.psb_dir = "../shared/data/meshes";
+    o.psb = o.run_shapes = 1;
+    o.max_ri = o.max_ri_mean = INFINITY;
+    o.psb_lo = o.shapes_lo = -INFINITY;
+    o.psb_hi = o.shapes_hi = INFINITY;
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int ok = 1, takes = 1;
+        if (strcmp(a, "--decomposer") == 0 && v) {
+            size_t k;
+            for (k = 0; k < DECOMPOSER_COUNT; ++k)
+                if (strcmp(decomposers[k].name, v) == 0) break;
+            ok = k < DECOMPOSER_COUNT;
+            if (ok) o.use[k] = any_use = 1;
+        } else if (strcmp(a, "--faces") == 0 && v) {
+            ok = parse_faces(v, &o);
+        } else if (strcmp(a, "--seed") == 0 && v) {
+            char *e;
+            o.seed = strtoull(v, &e, 10);
+            ok = e != v && *e == '\0';
+        } else if (strcmp(a, "--shapes") == 0 && v) {
+            o.shapes = v;
+        } else if (strcmp(a, "--psb-dir") == 0 && v) {
+            o.psb_dir = v;
+        } else if (strcmp(a, "--max-ri") == 0 && v) {
+            ok = parse_double(v, &o.max_ri);
+        } else if (strcmp(a, "--max-ri-mean") == 0 && v) {
+            ok = parse_double(v, &o.max_ri_mean);
+        } else if (strcmp(a, "--psb-ri-mean") == 0 && v) {
+            ok = parse_range(v, &o.psb_lo, &o.psb_hi);
+        } else if (strcmp(a, "--shapes-ri-mean") == 0 && v) {
+            ok = parse_range(v, &o.shapes_lo, &o.shapes_hi);
+        } else {
+            takes = 0;
+            if (strcmp(a, "--no-psb") == 0) o.psb = 0;
+            else if (strcmp(a, "--no-shapes") == 0) o.run_shapes = 0;
+            else if (strcmp(a, "--exact-parts") == 0) o.exact_parts = 1;
+            else if (strcmp(a, "--require-psb") == 0) o.require_psb = 1;
+            else if (strcmp(a, "--json") == 0) o.json = 1;
+            else if (strcmp(a, "--list") == 0) list = 1;
+            else if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+                usage(stdout);
+                return 0;
+            } else {
+                fprintf(stderr, "quality: unknown or incomplete option %s\n", a);
+                usage(stderr);
+                return 2;
+            }
+        }
+        if (!ok) {
+            fprintf(stderr, "quality: bad value for %s: %s\n", a, v);
+            return 2;
+        }
+        i += takes;
+    }
+    if (list) {
+        for (size_t k = 0; k < DECOMPOSER_COUNT; ++k)
+            printf("decomposer %s: %s\n", decomposers[k].name, decomposers[k].about);
+        for (size_t i = 0; i < mdc_shape_count(); ++i) {
+            mdc_shape_info info;
+            info.struct_size = sizeof info;
+            if (mdc_shape_get_info(i, &info) == MDC_OK)
+                printf("shape %s: %u parts\n", info.name, (unsigned)info.parts);
+        }
+        return 0;
+    }
+    if (!any_use)
+        for (size_t k = 0; k < DECOMPOSER_COUNT; ++k) o.use[k] = 1;
+
+    if (o.json) printf("{\"decomposers\": [");
+    for (size_t k = 0; k < DECOMPOSER_COUNT; ++k) {
+        rows r;
+        size_t expected_rows = 0, got_rows;
+        if (!o.use[k]) continue;
+        memset(&r, 0, sizeof r);
+        if ((o.run_shapes && !run_shapes(&decomposers[k], &o, &r, &expected_rows, err, sizeof err)) ||
+            (o.psb && !run_psb(&decomposers[k], &o, &r, err, sizeof err))) {
+            fprintf(stderr, "quality: %s\n", err);
+            free(r.v);
+            return 1;
+        }
+        got_rows = means_of(&r, "shape").n;
+        if (got_rows != expected_rows || (o.run_shapes && got_rows == 0)) {
+            fprintf(stderr, "FAIL %s: %zu shape rows, expected %zu\n", decomposers[k].name,
+                    got_rows, expected_rows);
+            ++failures;
+        }
+        if (o.json) print_json(&decomposers[k], &r, first);
+        else print_table(&decomposers[k], &r);
+        if (!o.json && o.psb && means_of(&r, "psb").n == 0)
+            printf("(no PSB model in %s: skipped)\n", o.psb_dir);
+        first = 0;
+        failures += check(&decomposers[k], &o, &r);
+        free(r.v);
+    }
+    if (o.json) printf("]}\n");
+    if (failures) fprintf(stderr, "quality: %d threshold(s) missed\n", failures);
+    return failures ? 1 : 0;
+}
