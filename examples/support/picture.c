@@ -101,6 +101,7 @@ int mdx_render_mesh_png(const char *path, const mdc_mesh *mesh, const uint32_t *
         /* the skeleton is the subject when it is drawn: make it bolder */
         p.line_style[0].width = 3.0;
         p.line_style[1].width = 1.5;
+        p.xray_alpha = 0.6;
     }
     st = mdc_render(mdc_mesh_positions(mesh), mdc_mesh_vertex_count(mesh),
                     mdc_mesh_triangles(mesh), nf, &p, &img, &diag);

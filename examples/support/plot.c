@@ -18,7 +18,7 @@
 #define LEGEND_H 28.0
 #define TITLE_H 30.0
 #define PAD_L 58.0 /* room for the F tick labels */
-#define PAD_R 42.0 /* room for the H tick labels */
+#define PAD_R 50.0 /* room for the H tick labels and axis label */
 #define PAD_T 26.0 /* panel title */
 #define PAD_B 36.0 /* t tick labels and axis label */
 
@@ -341,7 +341,7 @@ static void put_panel(FILE *f, const mdx_profile *p, size_t index, double px, do
     fputs("</text>\n", f);
     if (p->h) {
         fputs("<text class=\"al hc\" text-anchor=\"middle\" transform=\"translate(", f);
-        put_num(f, px + pw - 8.0);
+        put_num(f, px + pw - 16.0);
         fputc(',', f);
         put_num(f, fr.y0 + 0.5 * fr.h);
         fputs(") rotate(90)\">H(t)</text>\n", f);
