@@ -108,7 +108,89 @@ MDC_API const mdc_sweep_sample *mdc_decomp_sweep_samples(const mdc_decomp *decom
 
 /* ======================================================================== */
 /* Synthetic shapes with ground-truth part labels                            */
-/* (section owned by src/shapes.c)                                           */
+/*
+ * Closed, manifold, outward-oriented triangle meshes of known shapes, each
+ * triangle labelled with the part a person would name; docs/shapes.md gives
+ * every shape's parts, dimensions and why the cuts lie where they do. The
+ * same name and parameters give the same triangles and labels on every run
+ * and platform (IEEE double arithmetic; positions of a seeded pose may
+ * differ in the last bits between C libraries' sin and cos).
+ *
+ * Names: "capsule", "step", "neck", "bent", "y", "dumbbell", "jack" (see
+ * mdc_shape_params.arms), "jack1" .. "jack12", "table", "animal", "hand",
+ * "torus", "genus2". mdc_shape_count and mdc_shape_get_info list them.
+ */
+
+typedef struct mdc_shape_params {
+    size_t struct_size;             /* sizeof(mdc_shape_params) */
+    const mdc_allocator *allocator; /* NULL: the C library's malloc */
+    /* Triangles wanted, 100 .. 20000000 (default 10000). The result lies
+     * within a few percent of it, except that a shape is never made coarser
+     * than four edges around its thinnest part: below about 1000 faces some
+     * shapes (hand, table, animal) come out larger than asked. */
+    uint64_t target_faces;
+    /* 0 (default): the canonical pose of docs/shapes.md. Any other value
+     * applies a rotation uniform on SO(3) and a translation of up to the
+     * bounding-box diagonal per axis; triangles and labels do not change. It
+     * also seeds the jitter. */
+    uint64_t seed;
+    /* Moves each vertex by up to jitter times the mean length of its edges,
+     * uniformly in a ball (0 .. 0.5, default 0). Up to about 0.25 no
+     * triangle turns over. */
+    double jitter;
+    /* Arms of "jack", 1 .. 12. 0 (default): 6, or K for "jackK" (giving
+     * another nonzero value with "jackK" is an error). */
+    uint32_t arms;
+} mdc_shape_params;
+
+/* Fills *params with the defaults and sets struct_size. Use the macro. */
+MDC_API void mdc_shape_params_init(mdc_shape_params *params, size_t struct_size);
+#define MDC_SHAPE_PARAMS_INIT(p) mdc_shape_params_init((p), sizeof(mdc_shape_params))
+
+/* A generated shape. Every field is read-only; the arrays stay valid until
+ * mdc_shape_free. Fields may be added at the end in later versions. */
+typedef struct mdc_shape {
+    const char *name;               /* static: "jack4" also for "jack" with 4 arms */
+    size_t vertex_count;
+    size_t triangle_count;
+    const double *positions;        /* 3 * vertex_count: x y z */
+    const uint32_t *triangles;      /* 3 * triangle_count, counter-clockwise
+                                       seen from outside */
+    const uint32_t *labels;         /* triangle_count parts, 0 .. part_count-1;
+                                       each part is one edge-connected region */
+    uint32_t part_count;
+    const char *const *part_names;  /* part_count static names ("palm", ...) */
+    uint32_t genus;
+} mdc_shape;
+
+/* Generates shape `name`. params: NULL for the defaults. On success *out is
+ * a shape the caller frees with mdc_shape_free. Fails with
+ * MDC_ERROR_INVALID_ARGUMENT (unknown name, target_faces, jitter or arms out
+ * of range, NULL name or out), MDC_ERROR_STRUCT_SIZE or
+ * MDC_ERROR_OUT_OF_MEMORY, with a message in diag. Wrap the arrays with
+ * mdc_mesh_create (cleanup 0 keeps triangle i of the shape triangle i of
+ * the mesh; cleanup 1 changes nothing either, as no two vertices coincide
+ * and no triangle is degenerate). */
+MDC_API mdc_status mdc_shape_generate(const char *name, const mdc_shape_params *params,
+                                      mdc_shape **out, mdc_diag *diag);
+
+/* Frees a shape with the allocator it was made with. Accepts NULL. */
+MDC_API void mdc_shape_free(mdc_shape *shape);
+
+typedef struct mdc_shape_info {
+    size_t struct_size;       /* set by the caller: sizeof */
+    const char *name;         /* static */
+    uint32_t parts;           /* with the default parameters */
+    uint32_t genus;
+    const char *description;  /* static, one line */
+} mdc_shape_info;
+
+/* Number of shapes in the list (each jack count is one shape; the list
+ * holds "jack4" and "jack6"). */
+MDC_API size_t mdc_shape_count(void);
+/* Describes shape `index` (< mdc_shape_count()). Fails with
+ * MDC_ERROR_INVALID_ARGUMENT or MDC_ERROR_STRUCT_SIZE. */
+MDC_API mdc_status mdc_shape_get_info(size_t index, mdc_shape_info *info);
 
 /* ======================================================================== */
 /* Software renderer and PNG writer                                          */
@@ -187,8 +269,10 @@ typedef struct mdc_render_params {
     const uint32_t *face_labels;
     /* With face_labels: recolour so that labels whose triangles share an
      * edge get palette colours of different index (greedy colouring of the
-     * label adjacency graph in label order; deterministic). Default 0: label
-     * L gets palette colour L, as in files the library writes. */
+     * label adjacency graph in label order, each label taking the least
+     * used of at least 12 entries that its neighbours leave free, so that
+     * parts apart also tend to differ; deterministic). Default 0: label L
+     * gets palette colour L, as in files the library writes. */
     int recolor_labels;
     unsigned char base_rgb[3];        /* default 200 200 205 */
     unsigned char background[4];      /* default 255 255 255 255 */
@@ -284,8 +368,9 @@ MDC_API mdc_status mdc_render_to_buffer(const double *positions, size_t vertex_c
 
 /* The label palette: writes the sRGB colour of `label` to rgb[3]. Hues step
  * by the golden angle in a perceptual colour space (OKLCh) with lightness
- * alternating between two levels, so that labels k and k + 1 always differ
- * clearly and the first dozen colours are all distinct. */
+ * cycling through three levels, so that labels k and k + 1 always differ
+ * clearly and the first dozen colours are all distinct. The PLY and OFF
+ * writers colour labels with the same palette. MDC_MESH_NONE gets grey. */
 MDC_API void mdc_render_label_color(uint32_t label, unsigned char rgb[3]);
 
 typedef struct mdc_png_params {
