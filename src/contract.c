@@ -14,48 +14,114 @@
  * created at the moment of freezing, so a slot can move on after its node
  * was made: that is exactly the paper's "the skeletal edge keeps u where it
  * is and the mesh goes on with w", with a virtual edge (w, node) recorded.
- * Each slot has singly linked lists of its edge ends and triangle corners;
- * entries of dead edges and triangles are unlinked lazily, the next time the
- * list is walked, so every entry is removed once. ATLs and the lists of
- * pending virtual edges are circular lists held by their tail, so two of
- * them join in O(1). One contraction costs O(deg u + deg v) list steps and
- * as many heap updates: O(n log n) for bounded degree. */
+ *
+ * Each slot keeps its triangle corners in a block of one arena, so the
+ * walks that dominate the run read memory in order; blocks grow by 1.5x
+ * and the arena is compacted in place when full. Edges need no lists of
+ * their own: every live edge has a live triangle, each triangle knows its
+ * three edge ids, and contracting (u, v) only changes the edges of v's
+ * triangles, which it walks anyway. ATLs and the lists of pending virtual
+ * edges are circular lists held by their tail, so two of them join in O(1).
+ * One contraction costs O(deg u + deg v) plus as many queue updates:
+ * O(n log n) for bounded degree.
+ *
+ * The queue. Lengths leave the queue in nearly increasing order, so it is
+ * bucketed by the top bits of the length's float representation (a bucket
+ * spans 1/128 of an octave): the buckets below a moving limit form a small
+ * indexed 4-ary heap that stays in cache, and every other edge sits in an
+ * intrusive list of its bucket, where an update is an O(1) unlink and link.
+ * When the heap runs dry the next non-empty bucket is heapified. The order
+ * is exactly that of one heap over all edges: every edge in a list lies in
+ * a bucket at or above the limit, above every key in the heap.
+ *
+ * Dead corners are dropped the next time their block is walked, so each is
+ * paid for once. */
 #include "contract.h"
-
-#include "heap.h"
 
 #include <math.h>
 #include <string.h>
 
 #define NONE UINT32_MAX
 
-enum { EDGE_LIVE = 0, EDGE_SKELETAL = 1, EDGE_DEAD = 2 };
+#if defined(__GNUC__)
+#define PREFETCH(p) __builtin_prefetch(p)
+#define CTZ64(x) ((uint32_t)__builtin_ctzll(x))
+#else
+#define PREFETCH(p) ((void)(p))
+static uint32_t CTZ64(uint64_t x)
+{
+    uint32_t n = 0;
+    while (!(x & 1)) {
+        x >>= 1;
+        ++n;
+    }
+    return n;
+}
+#endif
+
+enum { EDGE_LIVE = 0, EDGE_SKELETAL = 1, EDGE_DEAD = 2, EDGE_MERGED = 3 };
+
+typedef struct vrec {
+    double pos[3];
+    uint32_t cbeg;  /* corners: pool[cbeg .. cbeg + ccnt); block header at cbeg - 2 */
+    uint32_t ccnt;
+    uint32_t ccap;
+    uint32_t node;  /* skeleton vertex the slot is frozen as, or NONE */
+    uint32_t vpend; /* tail of the slot's pending virtual edges */
+    uint32_t mark;  /* scratch: the surviving slot's edge to this slot */
+    uint32_t part;  /* mesh part */
+    uint32_t pad_;
+} vrec;
+
+/* Per-edge and per-triangle data sit in one record each, so that the
+ * random accesses contraction makes touch one cache line per element. */
+typedef struct cedge {
+    uint32_t v[2];  /* slots; v[0] is the target edge once merged */
+    uint32_t ls;    /* live triangles (low 30 bits) and state (top 2) */
+    uint32_t atl;   /* ATL tail */
+    uint32_t qa;    /* queue: heap slot, or previous in the bucket list */
+    uint32_t qb;    /* queue: Q_HEAP, or next in the bucket list */
+} cedge;
+
+#define Q_HEAP 0xfffffffeu
+#define QSHIFT 48 /* bucket = key >> QSHIFT: exponent and 7 mantissa bits */
+#define NBUCKET (1u << 15)
+
+typedef struct equeue {
+    uint64_t *key;  /* heap of the buckets below `limit`; low bits = edge */
+    size_t size, cap;
+    uint32_t *sprev, *snext; /* bucket sentinels, ids ne .. ne + NBUCKET */
+    uint64_t used[NBUCKET / 64]; /* buckets that may be non-empty */
+    uint32_t limit;
+} equeue;
+
+#define LIVE_MASK 0x3fffffffu
+#define EDGE_LIVE_COUNT(E) ((E).ls & LIVE_MASK)
+#define EDGE_STATE(E) ((E).ls >> 30)
+#define SET_STATE(E, st) ((E).ls = ((E).ls & LIVE_MASK) | ((uint32_t)(st) << 30))
+
+typedef struct ctri {
+    uint32_t v[3];  /* slot of each corner */
+    uint32_t e[3];  /* edge (corner k, corner k+1) */
+    uint32_t anext; /* ATL link */
+    uint32_t dead;
+} ctri;
+
+typedef struct dying_rec {
+    uint32_t edge, other;
+} dying_rec;
 
 typedef struct cstate {
     const mdc__alloc *al;
     size_t nv, nf, ne;
     size_t bytes, peak;
 
-    double *pos;      /* 3 nv: slot positions */
-    uint32_t *chead;  /* nv: first corner of the slot's corner list */
-    uint32_t *ccount; /* nv: live corners */
-    uint32_t *ehead;  /* nv: first edge end of the slot's edge list */
-    uint32_t *node;   /* nv: skeleton vertex the slot is frozen as, or NONE */
-    uint32_t *vpend;  /* nv: tail of the slot's pending virtual edges */
-    uint32_t *mark;   /* nv: scratch, edge from the surviving slot */
-    uint32_t *vpart;  /* nv: mesh part */
-
-    uint32_t *ctv;    /* 3 nf: slot of each corner */
-    uint32_t *cnext;  /* 3 nf */
-    uint8_t *tdead;   /* nf */
-    uint32_t *anext;  /* nf: ATL links */
-
-    uint32_t *ev;     /* 2 ne: slot at each end; end x belongs to edge x/2 */
-    uint32_t *enext;  /* 2 ne */
-    uint32_t *elive;  /* ne: live triangles */
-    uint32_t *eatl;   /* ne: ATL tail */
-    uint8_t *estate;  /* ne */
-    mdc__heap heap;
+    vrec *V;
+    cedge *E;
+    ctri *T;
+    uint32_t *pool;   /* corner arena */
+    size_t pool_size, pool_cap;
+    equeue q;
 
     double *npos;     /* nodes */
     uint32_t *npart;
@@ -65,7 +131,7 @@ typedef struct cstate {
     uint32_t *vv;     /* virtual edges: node a, node b (NONE while pending) */
     uint32_t *vnext;
     size_t nvv, vcap;
-    uint32_t *dying;  /* scratch: merged edges of the dying triangles */
+    dying_rec *dying; /* scratch: merged edges of the dying triangles */
     size_t ndying, dcap;
 } cstate;
 
@@ -108,10 +174,21 @@ static uint32_t ring_join(uint32_t *next, uint32_t a, uint32_t b)
     return b;
 }
 
+/* As ring_join, for ATLs, whose links live in the triangle records. */
+static uint32_t atl_join(ctri *T, uint32_t a, uint32_t b)
+{
+    uint32_t t;
+    if (a == NONE) return b;
+    if (b == NONE) return a;
+    t = T[a].anext;
+    T[a].anext = T[b].anext;
+    T[b].anext = t;
+    return b;
+}
+
 static uint64_t edge_key(const cstate *s, uint32_t e)
 {
-    const double *a = s->pos + 3 * (size_t)s->ev[2 * (size_t)e];
-    const double *b = s->pos + 3 * (size_t)s->ev[2 * (size_t)e + 1];
+    const double *a = s->V[s->E[e].v[0]].pos, *b = s->V[s->E[e].v[1]].pos;
     double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
     /* a nonnegative float's bits order like its value; rounding the length
      * to float makes near-equal lengths (rounding noise of rotated or
@@ -119,7 +196,186 @@ static uint64_t edge_key(const cstate *s, uint32_t e)
     float len = (float)sqrt(dx * dx + dy * dy + dz * dz);
     uint32_t bits;
     memcpy(&bits, &len, sizeof bits);
-    return mdc__heap_key(bits, e);
+    return ((uint64_t)bits << 32) | e;
+}
+
+/* ---- the edge queue ------------------------------------------------------ */
+
+static void q_set_next(cstate *s, uint32_t id, uint32_t x)
+{
+    if (id < s->ne) s->E[id].qb = x;
+    else s->q.snext[id - s->ne] = x;
+}
+
+static void q_set_prev(cstate *s, uint32_t id, uint32_t x)
+{
+    if (id < s->ne) s->E[id].qa = x;
+    else s->q.sprev[id - s->ne] = x;
+}
+
+static void q_link(cstate *s, uint32_t e, uint32_t b)
+{
+    uint32_t sent = (uint32_t)s->ne + b, nx = s->q.snext[b];
+    s->E[e].qa = sent;
+    s->E[e].qb = nx;
+    q_set_prev(s, nx, e);
+    s->q.snext[b] = e;
+    s->q.used[b >> 6] |= (uint64_t)1 << (b & 63);
+}
+
+static void q_unlink(cstate *s, uint32_t e)
+{
+    uint32_t pv = s->E[e].qa, nx = s->E[e].qb;
+    q_set_next(s, pv, nx);
+    q_set_prev(s, nx, pv);
+}
+
+static void h_sift_up(cstate *s, size_t i)
+{
+    uint64_t *key = s->q.key, k = key[i];
+    while (i > 0) {
+        size_t p = (i - 1) >> 2;
+        if (key[p] <= k) break;
+        key[i] = key[p];
+        s->E[(uint32_t)key[i]].qa = (uint32_t)i;
+        i = p;
+    }
+    key[i] = k;
+    s->E[(uint32_t)k].qa = (uint32_t)i;
+}
+
+static void h_sift_down(cstate *s, size_t i)
+{
+    uint64_t *key = s->q.key, k = key[i];
+    const size_t n = s->q.size;
+    for (;;) {
+        size_t c = 4 * i + 1, best, end;
+        uint64_t bk;
+        if (c >= n) break;
+        best = c;
+        bk = key[c];
+        end = c + 4 < n ? c + 4 : n;
+        for (size_t j = c + 1; j < end; ++j)
+            if (key[j] < bk) {
+                bk = key[j];
+                best = j;
+            }
+        if (bk >= k) break;
+        key[i] = bk;
+        s->E[(uint32_t)bk].qa = (uint32_t)i;
+        i = best;
+    }
+    key[i] = k;
+    s->E[(uint32_t)k].qa = (uint32_t)i;
+}
+
+static int h_push(cstate *s, uint64_t k)
+{
+    if (s->q.size == s->q.cap) {
+        size_t nc = s->q.cap < 1024 ? 1024 : s->q.cap + s->q.cap / 2;
+        uint64_t *p = (uint64_t *)mdc__realloc_array(s->al, s->q.key, nc, sizeof(uint64_t));
+        if (!p) return 0;
+        s->bytes += (nc - s->q.cap) * sizeof(uint64_t);
+        if (s->bytes > s->peak) s->peak = s->bytes;
+        s->q.key = p;
+        s->q.cap = nc;
+    }
+    s->q.key[s->q.size] = k;
+    s->E[(uint32_t)k].qb = Q_HEAP;
+    h_sift_up(s, s->q.size++);
+    return 1;
+}
+
+static void h_remove(cstate *s, uint32_t e)
+{
+    size_t i = s->E[e].qa;
+    uint64_t old = s->q.key[i];
+    s->q.size--;
+    if (i == s->q.size) return;
+    s->q.key[i] = s->q.key[s->q.size];
+    s->E[(uint32_t)s->q.key[i]].qa = (uint32_t)i;
+    if (s->q.key[i] < old) h_sift_up(s, i);
+    else h_sift_down(s, i);
+}
+
+/* Puts a live edge in the queue under key k. */
+static int q_insert(cstate *s, uint64_t k)
+{
+    uint32_t b = (uint32_t)(k >> QSHIFT);
+    if (b < s->q.limit) return h_push(s, k);
+    q_link(s, (uint32_t)k, b);
+    return 1;
+}
+
+static void q_remove(cstate *s, uint32_t e)
+{
+    if (s->E[e].qb == Q_HEAP) h_remove(s, e);
+    else q_unlink(s, e);
+}
+
+/* Gives a queued edge its new key k. */
+static int q_update(cstate *s, uint64_t k)
+{
+    uint32_t e = (uint32_t)k, b = (uint32_t)(k >> QSHIFT);
+    if (s->E[e].qb == Q_HEAP) {
+        size_t i;
+        uint64_t old;
+        if (b >= s->q.limit) {
+            h_remove(s, e);
+            q_link(s, e, b);
+            return 1;
+        }
+        i = s->E[e].qa;
+        old = s->q.key[i];
+        s->q.key[i] = k;
+        if (k < old) h_sift_up(s, i);
+        else if (k > old) h_sift_down(s, i);
+        return 1;
+    }
+    q_unlink(s, e);
+    if (b < s->q.limit) return h_push(s, k);
+    q_link(s, e, b);
+    return 1;
+}
+
+/* The edge with the least key; NONE when the queue is empty, and on no
+ * memory (*oom set). */
+static uint32_t q_pop(cstate *s, int *oom)
+{
+    uint32_t top;
+    while (s->q.size == 0) {
+        uint32_t b = s->q.limit, w;
+        /* the next bucket that has an edge */
+        for (;;) {
+            if (b >= NBUCKET) return NONE;
+            w = b >> 6;
+            {
+                uint64_t bits = s->q.used[w] & (~(uint64_t)0 << (b & 63));
+                if (!bits) {
+                    b = (w + 1) << 6;
+                    continue;
+                }
+                b = (w << 6) + CTZ64(bits);
+            }
+            if (s->q.snext[b] != (uint32_t)s->ne + b) break;
+            s->q.used[w] &= ~((uint64_t)1 << (b & 63));
+            ++b;
+        }
+        s->q.limit = b + 1;
+        /* move its edges into the heap */
+        for (uint32_t e = s->q.snext[b], nx; e != (uint32_t)s->ne + b; e = nx) {
+            nx = s->E[e].qb;
+            if (!h_push(s, edge_key(s, e))) {
+                *oom = 1;
+                return NONE;
+            }
+        }
+        s->q.snext[b] = s->q.sprev[b] = (uint32_t)s->ne + b;
+        s->q.used[b >> 6] &= ~((uint64_t)1 << (b & 63));
+    }
+    top = (uint32_t)s->q.key[0];
+    h_remove(s, top);
+    return top;
 }
 
 /* Grows two parallel tracked arrays to hold one more element. */
@@ -147,9 +403,9 @@ static int new_node(cstate *s, uint32_t v)
     if (!grow_pair(s, (void **)&s->npos, 3 * sizeof(double), (void **)&s->npart, sizeof(uint32_t),
                    s->nn, &s->ncap))
         return 0;
-    memcpy(s->npos + 3 * s->nn, s->pos + 3 * (size_t)v, 3 * sizeof(double));
-    s->npart[s->nn] = s->vpart[v];
-    s->node[v] = (uint32_t)s->nn++;
+    memcpy(s->npos + 3 * s->nn, s->V[v].pos, 3 * sizeof(double));
+    s->npart[s->nn] = s->V[v].part;
+    s->V[v].node = (uint32_t)s->nn++;
     return 1;
 }
 
@@ -157,14 +413,14 @@ static int new_node(cstate *s, uint32_t v)
  * resolves the virtual edges waiting for it. */
 static int freeze(cstate *s, uint32_t v)
 {
-    if (s->node[v] == NONE && !new_node(s, v)) return 0;
-    if (s->vpend[v] != NONE) {
-        uint32_t tail = s->vpend[v], x = tail;
+    if (s->V[v].node == NONE && !new_node(s, v)) return 0;
+    if (s->V[v].vpend != NONE) {
+        uint32_t tail = s->V[v].vpend, x = tail;
         do {
             x = s->vnext[x];
-            s->vv[2 * (size_t)x + 1] = s->node[v];
+            s->vv[2 * (size_t)x + 1] = s->V[v].node;
         } while (x != tail);
-        s->vpend[v] = NONE;
+        s->V[v].vpend = NONE;
     }
     return 1;
 }
@@ -181,7 +437,7 @@ static int add_pending(cstate *s, uint32_t w, uint32_t from)
     s->vv[2 * (size_t)id] = from;
     s->vv[2 * (size_t)id + 1] = NONE;
     s->vnext[id] = id;
-    s->vpend[w] = ring_join(s->vnext, s->vpend[w], id);
+    s->V[w].vpend = ring_join(s->vnext, s->V[w].vpend, id);
     return 1;
 }
 
@@ -189,104 +445,129 @@ static int add_skeletal(cstate *s, uint32_t e, uint32_t u, uint32_t x)
 {
     if (!freeze(s, u) || !freeze(s, x)) return 0;
     if (!track_grow(s, (void **)&s->sk, &s->skcap, 3 * (s->nsk + 1), sizeof(uint32_t))) return 0;
-    s->sk[3 * s->nsk] = s->node[u];
-    s->sk[3 * s->nsk + 1] = s->node[x];
+    s->sk[3 * s->nsk] = s->V[u].node;
+    s->sk[3 * s->nsk + 1] = s->V[x].node;
     s->sk[3 * s->nsk + 2] = e;
     s->nsk++;
     return 1;
 }
 
+/* ---- the corner arena --------------------------------------------------- */
+
+/* Compacts the arena in place: live blocks move down in address order. */
+static void pool_compact(cstate *s)
+{
+    size_t r = 0, w = 0;
+    while (r < s->pool_size) {
+        uint32_t owner = s->pool[r], cap = s->pool[r + 1];
+        size_t len = 2 + (size_t)cap;
+        if (owner != NONE && s->V[owner].cbeg == r + 2) {
+            if (w != r) memmove(s->pool + w, s->pool + r, len * sizeof(uint32_t));
+            s->V[owner].cbeg = (uint32_t)(w + 2);
+            w += len;
+        }
+        r += len;
+    }
+    s->pool_size = w;
+}
+
 static int setup(cstate *s, const mdc_mesh *m, const double *q)
 {
     const size_t nv = m->nv, nf = m->nf, ne = m->ne;
+    size_t total = 0;
     s->nv = nv;
     s->nf = nf;
     s->ne = ne;
-    s->pos = (double *)track_alloc(s, nv, 3 * sizeof(double));
-    s->chead = (uint32_t *)track_alloc(s, nv, sizeof(uint32_t));
-    s->ccount = (uint32_t *)track_alloc(s, nv, sizeof(uint32_t));
-    s->ehead = (uint32_t *)track_alloc(s, nv, sizeof(uint32_t));
-    s->node = (uint32_t *)track_alloc(s, nv, sizeof(uint32_t));
-    s->vpend = (uint32_t *)track_alloc(s, nv, sizeof(uint32_t));
-    s->mark = (uint32_t *)track_alloc(s, nv, sizeof(uint32_t));
-    s->vpart = (uint32_t *)track_alloc(s, nv, sizeof(uint32_t));
-    s->ctv = (uint32_t *)track_alloc(s, nf, 3 * sizeof(uint32_t));
-    s->cnext = (uint32_t *)track_alloc(s, nf, 3 * sizeof(uint32_t));
-    s->tdead = (uint8_t *)track_alloc(s, nf, 1);
-    s->anext = (uint32_t *)track_alloc(s, nf, sizeof(uint32_t));
-    s->ev = (uint32_t *)track_alloc(s, ne, 2 * sizeof(uint32_t));
-    s->enext = (uint32_t *)track_alloc(s, ne, 2 * sizeof(uint32_t));
-    s->elive = (uint32_t *)track_alloc(s, ne, sizeof(uint32_t));
-    s->eatl = (uint32_t *)track_alloc(s, ne, sizeof(uint32_t));
-    s->estate = (uint8_t *)track_alloc(s, ne, 1);
-    if (!s->pos || !s->chead || !s->ccount || !s->ehead || !s->node || !s->vpend || !s->mark ||
-        !s->vpart || !s->ctv || !s->cnext || !s->tdead || !s->anext || !s->ev || !s->enext ||
-        !s->elive || !s->eatl || !s->estate)
-        return 0;
-    if (!mdc__heap_init(s->al, &s->heap, ne)) return 0;
-    s->bytes += (ne ? ne : 1) * (sizeof(uint64_t) + sizeof(uint32_t));
-    if (s->bytes > s->peak) s->peak = s->bytes;
+    s->V = (vrec *)track_alloc(s, nv, sizeof(vrec));
+    s->E = (cedge *)track_alloc(s, ne, sizeof(cedge));
+    s->T = (ctri *)track_alloc(s, nf, sizeof(ctri));
+    if (!s->V || !s->E || !s->T) return 0;
+    s->q.sprev = (uint32_t *)track_alloc(s, NBUCKET, sizeof(uint32_t));
+    s->q.snext = (uint32_t *)track_alloc(s, NBUCKET, sizeof(uint32_t));
+    if (!s->q.sprev || !s->q.snext) return 0;
+    for (uint32_t b = 0; b < NBUCKET; ++b) s->q.sprev[b] = s->q.snext[b] = (uint32_t)ne + b;
+    memset(s->q.used, 0, sizeof s->q.used);
+    s->q.limit = 0;
 
-    memcpy(s->pos, q, nv * 3 * sizeof(double));
-    memset(s->chead, 0xff, nv * sizeof(uint32_t));
-    memset(s->ccount, 0, nv * sizeof(uint32_t));
-    memset(s->ehead, 0xff, nv * sizeof(uint32_t));
-    memset(s->node, 0xff, nv * sizeof(uint32_t));
-    memset(s->vpend, 0xff, nv * sizeof(uint32_t));
-    memset(s->mark, 0xff, nv * sizeof(uint32_t));
-    memset(s->vpart, 0, nv * sizeof(uint32_t));
-    memset(s->elive, 0, ne * sizeof(uint32_t));
-    memset(s->eatl, 0xff, ne * sizeof(uint32_t));
-    memcpy(s->ev, m->edge_v, ne * 2 * sizeof(uint32_t));
-
+    for (size_t v = 0; v < nv; ++v) {
+        vrec *r = &s->V[v];
+        memcpy(r->pos, q + 3 * v, sizeof r->pos);
+        r->cbeg = r->ccnt = r->ccap = 0;
+        r->node = r->vpend = r->mark = NONE;
+        r->part = 0;
+        r->pad_ = 0;
+    }
+    for (size_t e = 0; e < ne; ++e) {
+        s->E[e].v[0] = m->edge_v[2 * e];
+        s->E[e].v[1] = m->edge_v[2 * e + 1];
+        s->E[e].ls = 0;
+        s->E[e].atl = NONE;
+    }
     /* Triangles with a repeated vertex (only in uncleaned meshes) have no
      * area and no edge of their own to collapse onto: they stay out. */
-    for (size_t t = nf; t-- > 0;) {
+    for (size_t t = 0; t < nf; ++t) {
         const uint32_t *tv = m->tri + 3 * t;
         int valid = tv[0] != tv[1] && tv[1] != tv[2] && tv[0] != tv[2];
-        s->tdead[t] = (uint8_t)!valid;
-        for (int k = 2; k >= 0; --k) {
-            size_t c = 3 * t + (size_t)k;
-            s->ctv[c] = tv[k];
-            s->cnext[c] = NONE;
-            if (!valid) continue;
-            s->cnext[c] = s->chead[tv[k]];
-            s->chead[tv[k]] = (uint32_t)c;
-            s->ccount[tv[k]]++;
-            s->elive[m->face_edge[c]]++;
-            s->vpart[tv[k]] = m->face_part[t];
+        ctri *T = &s->T[t];
+        for (int k = 0; k < 3; ++k) {
+            T->v[k] = tv[k];
+            T->e[k] = m->face_edge[3 * t + (size_t)k];
+        }
+        T->anext = NONE;
+        T->dead = (uint32_t)!valid;
+        if (!valid) continue;
+        for (int k = 0; k < 3; ++k) {
+            s->V[tv[k]].ccap++;
+            s->V[tv[k]].part = m->face_part[t];
+            s->E[T->e[k]].ls++;
         }
     }
-    for (size_t e = ne; e-- > 0;) {
-        if (s->elive[e] == 0) {
-            s->estate[e] = EDGE_DEAD;
-            s->enext[2 * e] = s->enext[2 * e + 1] = NONE;
-            continue;
-        }
-        s->estate[e] = EDGE_LIVE;
-        for (int j = 1; j >= 0; --j) {
-            size_t x = 2 * e + (size_t)j;
-            s->enext[x] = s->ehead[s->ev[x]];
-            s->ehead[s->ev[x]] = (uint32_t)x;
+    /* one block per slot, in slot order, sized to its corners */
+    for (size_t v = 0; v < nv; ++v) total += 2 + (size_t)s->V[v].ccap;
+    s->pool_cap = total + total / 4 + 16;
+    s->pool = (uint32_t *)track_alloc(s, s->pool_cap, sizeof(uint32_t));
+    if (!s->pool) return 0;
+    s->pool_size = 0;
+    for (size_t v = 0; v < nv; ++v) {
+        s->pool[s->pool_size] = (uint32_t)v;
+        s->pool[s->pool_size + 1] = s->V[v].ccap;
+        s->V[v].cbeg = (uint32_t)(s->pool_size + 2);
+        s->pool_size += 2 + (size_t)s->V[v].ccap;
+    }
+    for (size_t t = 0; t < nf; ++t) {
+        if (s->T[t].dead) continue;
+        for (int k = 0; k < 3; ++k) {
+            vrec *r = &s->V[m->tri[3 * t + (size_t)k]];
+            s->pool[r->cbeg + r->ccnt++] = (uint32_t)(3 * t + (size_t)k);
         }
     }
-    for (size_t e = 0; e < ne; ++e)
-        if (s->estate[e] == EDGE_LIVE) mdc__heap_append(&s->heap, edge_key(s, (uint32_t)e));
-    mdc__heap_build(&s->heap);
+    for (size_t e = 0; e < ne; ++e) {
+        SET_STATE(s->E[e], EDGE_LIVE_COUNT(s->E[e]) ? EDGE_LIVE : EDGE_DEAD);
+        if (EDGE_LIVE_COUNT(s->E[e]) && !q_insert(s, edge_key(s, (uint32_t)e))) return 0;
+    }
     return 1;
+}
+
+static void merge_edge(cstate *s, uint32_t e, uint32_t f)
+{
+    s->E[f].ls += EDGE_LIVE_COUNT(s->E[e]);
+    s->E[f].atl = atl_join(s->T, s->E[f].atl, s->E[e].atl);
+    s->E[e].atl = NONE;
+    s->E[e].v[0] = f;
+    SET_STATE(s->E[e], EDGE_MERGED);
+    q_remove(s, e);
 }
 
 /* Contracts edge e0. Returns the number of triangles that died, or -1 when
  * memory ran out. */
 static long contract_edge(cstate *s, uint32_t e0)
 {
-    uint32_t a = s->ev[2 * (size_t)e0], b = s->ev[2 * (size_t)e0 + 1], u, v;
-    uint32_t first, last, prev, x, nx;
-    uint32_t kept = 0;
+    uint32_t a = s->E[e0].v[0], b = s->E[e0].v[1], u, v;
+    uint32_t kept = 0, ub, vb, n;
     long died = 0;
 
-    /* the slot whose corners we relabel is the one with fewer of them */
-    if (s->ccount[a] < s->ccount[b] || (s->ccount[a] == s->ccount[b] && a > b)) {
+    /* the slot whose corners move is the one with fewer of them */
+    if (s->V[a].ccnt < s->V[b].ccnt || (s->V[a].ccnt == s->V[b].ccnt && a > b)) {
         u = b;
         v = a;
     } else {
@@ -295,158 +576,201 @@ static long contract_edge(cstate *s, uint32_t e0)
     }
 
     /* 1. virtual edges: a frozen endpoint stays, the mesh goes on with w */
-    if (s->node[u] != NONE) {
-        uint32_t n = s->node[u];
-        s->node[u] = NONE;
-        if (!add_pending(s, u, n)) return -1;
+    if (s->V[u].node != NONE) {
+        uint32_t nd = s->V[u].node;
+        s->V[u].node = NONE;
+        if (!add_pending(s, u, nd)) return -1;
     }
-    if (s->node[v] != NONE) {
-        uint32_t n = s->node[v];
-        s->node[v] = NONE;
-        if (!add_pending(s, u, n)) return -1;
+    if (s->V[v].node != NONE) {
+        uint32_t nd = s->V[v].node;
+        s->V[v].node = NONE;
+        if (!add_pending(s, u, nd)) return -1;
     }
-    s->vpend[u] = ring_join(s->vnext, s->vpend[u], s->vpend[v]);
-    s->vpend[v] = NONE;
+    s->V[u].vpend = ring_join(s->vnext, s->V[u].vpend, s->V[v].vpend);
+    s->V[v].vpend = NONE;
 
-    /* 2. mark u's live neighbours with the edge leading to them */
-    prev = NONE;
-    for (x = s->ehead[u]; x != NONE; x = nx) {
-        nx = s->enext[x];
-        if (s->estate[x >> 1] != EDGE_LIVE) {
-            if (prev == NONE) s->ehead[u] = nx;
-            else s->enext[prev] = nx;
-            continue;
+    /* 2. u's live triangles (dropping dead corners): mark u's neighbours
+     * with the edge that leads to them */
+    ub = s->V[u].cbeg;
+    n = 0;
+    for (uint32_t i = 0; i < s->V[u].ccnt; ++i) {
+        uint32_t c = s->pool[ub + i], t = c / 3, k = c - 3 * t;
+        uint32_t k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
+        const ctri *T = &s->T[t];
+        if (T->dead) continue;
+        s->pool[ub + n++] = c;
+        s->V[T->v[k1]].mark = T->e[k];
+        s->V[T->v[k2]].mark = T->e[k2];
+    }
+    s->V[u].ccnt = n;
+
+    /* 3. v's edges: (v,x) merges into an existing (u,x), else becomes it */
+    vb = s->V[v].cbeg;
+    for (uint32_t i = 0; i < s->V[v].ccnt; ++i) {
+        uint32_t c = s->pool[vb + i], t = c / 3, k = c - 3 * t;
+        uint32_t k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
+        uint32_t ej[2], xj[2];
+        const ctri *T = &s->T[t];
+        if (T->dead) continue;
+        ej[0] = T->e[k];
+        xj[0] = T->v[k1];
+        ej[1] = T->e[k2];
+        xj[1] = T->v[k2];
+        for (int j = 0; j < 2; ++j) {
+            uint32_t e = ej[j], x = xj[j], f;
+            cedge *E = &s->E[e];
+            if (x == u || EDGE_STATE(*E) != EDGE_LIVE || (E->v[0] != v && E->v[1] != v)) continue;
+            f = s->V[x].mark;
+            if (f != NONE) {
+                merge_edge(s, e, f);
+            } else {
+                if (E->v[0] == v) E->v[0] = u;
+                else E->v[1] = u;
+                s->V[x].mark = e;
+            }
         }
-        s->mark[s->ev[x ^ 1]] = x >> 1;
-        prev = x;
     }
 
-    /* 3. v's edges: merge (v,x) into an existing (u,x), else relabel */
-    first = last = NONE;
-    for (x = s->ehead[v]; x != NONE; x = nx) {
-        uint32_t e = x >> 1, o, f;
-        nx = s->enext[x];
-        if (s->estate[e] != EDGE_LIVE || e == e0) continue;
-        o = s->ev[x ^ 1];
-        f = s->mark[o];
-        if (f != NONE) {
-            s->elive[f] += s->elive[e];
-            s->eatl[f] = ring_join(s->anext, s->eatl[f], s->eatl[e]);
-            s->eatl[e] = NONE;
-            s->estate[e] = EDGE_DEAD;
-            mdc__heap_remove(&s->heap, e);
-            continue;
-        }
-        s->ev[x] = u;
-        s->mark[o] = e;
-        s->enext[x] = NONE;
-        if (last == NONE) first = x;
-        else s->enext[last] = x;
-        last = x;
-    }
-    if (last != NONE) {
-        s->enext[last] = s->ehead[u];
-        s->ehead[u] = first;
-    }
-    s->ehead[v] = NONE;
-
-    /* 4. v's corners: triangles holding u die onto the merged edge (u,x);
-     * the rest are relabelled to u */
+    /* 4. v's triangles: those holding u die onto the merged edge (u,x); the
+     * others are relabelled to u (kept at the front of v's block) */
     s->ndying = 0;
-    first = last = NONE;
-    for (x = s->chead[v]; x != NONE; x = nx) {
-        uint32_t t = x / 3, k = x % 3, y1, y2;
-        nx = s->cnext[x];
-        if (s->tdead[t]) continue;
-        y1 = s->ctv[3 * t + (k + 1) % 3];
-        y2 = s->ctv[3 * t + (k + 2) % 3];
+    for (uint32_t i = 0; i < s->V[v].ccnt; ++i) {
+        uint32_t c = s->pool[vb + i], t = c / 3, k = c - 3 * t;
+        uint32_t k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1, y1, y2;
+        ctri *T = &s->T[t];
+        if (T->dead) continue;
+        for (uint32_t j = 0; j < 3; ++j) {
+            uint32_t e = T->e[j];
+            if (EDGE_STATE(s->E[e]) == EDGE_MERGED) T->e[j] = s->E[e].v[0];
+        }
+        y1 = T->v[k1];
+        y2 = T->v[k2];
         if (y1 == u || y2 == u) {
-            uint32_t o = y1 == u ? y2 : y1, f = s->mark[o];
-            s->tdead[t] = 1;
-            s->elive[f] -= 2;
-            s->elive[e0] -= 1;
-            s->anext[t] = t;
-            s->eatl[f] = ring_join(s->anext, s->eatl[f], t);
-            s->ccount[u]--;
-            s->ccount[o]--;
-            if (!track_grow(s, (void **)&s->dying, &s->dcap, s->ndying + 1, sizeof(uint32_t)))
+            uint32_t o = y1 == u ? y2 : y1, f = s->V[o].mark;
+            T->dead = 1;
+            s->E[f].ls -= 2;
+            s->E[e0].ls -= 1;
+            T->anext = t;
+            s->E[f].atl = atl_join(s->T, s->E[f].atl, t);
+            if (s->ndying == s->dcap &&
+                !track_grow(s, (void **)&s->dying, &s->dcap, s->ndying + 1, sizeof(dying_rec)))
                 return -1;
-            s->dying[s->ndying++] = f;
+            s->dying[s->ndying].edge = f;
+            s->dying[s->ndying].other = o;
+            s->ndying++;
             ++died;
             continue;
         }
-        s->ctv[x] = u;
-        s->cnext[x] = NONE;
-        if (last == NONE) first = x;
-        else s->cnext[last] = x;
-        last = x;
-        ++kept;
+        T->v[k] = u;
+        s->pool[vb + kept++] = c;
     }
-    if (last != NONE) {
-        s->cnext[last] = s->chead[u];
-        s->chead[u] = first;
-    }
-    s->chead[v] = NONE;
-    s->ccount[u] += kept;
-    s->ccount[v] = 0;
 
-    /* 5. move u to the midpoint; hand ATL(u,v), which collapsed onto the
-     * point, to the dying triangles' edge that is now shortest */
-    for (int k = 0; k < 3; ++k)
-        s->pos[3 * (size_t)u + k] = 0.5 * (s->pos[3 * (size_t)u + k] + s->pos[3 * (size_t)v + k]);
-    if (s->eatl[e0] != NONE && s->ndying > 0) {
-        uint32_t best = s->dying[0];
-        uint64_t bk = edge_key(s, best) >> 32;
-        for (size_t i = 1; i < s->ndying; ++i) {
-            uint32_t f = s->dying[i];
-            uint64_t k = edge_key(s, f) >> 32;
-            if (k < bk || (k == bk && f < best)) {
-                best = f;
-                bk = k;
+    /* 5. v's surviving corners join u's block */
+    if (s->V[u].ccnt + kept > s->V[u].ccap) {
+        uint32_t cap = s->V[u].ccap + s->V[u].ccap / 2, un = s->V[u].ccnt, oldu, oldv;
+        if (cap < un + kept) cap = un + kept;
+        if (cap < 8) cap = 8;
+        /* the new block goes at the end; nothing is lost if the arena is
+         * compacted meanwhile, because both old blocks stay owned until
+         * they have been copied */
+        s->V[v].ccnt = kept;
+        {
+            size_t need = 2 + (size_t)cap;
+            if (s->pool_size + need > s->pool_cap) {
+                pool_compact(s);
+                if (s->pool_size + need > s->pool_cap) {
+                    size_t nc = s->pool_cap + s->pool_cap / 2;
+                    uint32_t *p;
+                    if (nc < s->pool_size + need) nc = s->pool_size + need;
+                    p = (uint32_t *)mdc__realloc_array(s->al, s->pool, nc, sizeof(uint32_t));
+                    if (!p) return -1;
+                    s->bytes += (nc - s->pool_cap) * sizeof(uint32_t);
+                    if (s->bytes > s->peak) s->peak = s->bytes;
+                    s->pool = p;
+                    s->pool_cap = nc;
+                }
             }
         }
-        s->eatl[best] = ring_join(s->anext, s->eatl[best], s->eatl[e0]);
-        s->eatl[e0] = NONE;
+        oldu = s->V[u].cbeg;
+        oldv = s->V[v].cbeg;
+        s->pool[s->pool_size] = u;
+        s->pool[s->pool_size + 1] = cap;
+        memcpy(s->pool + s->pool_size + 2, s->pool + oldu, un * sizeof(uint32_t));
+        memcpy(s->pool + s->pool_size + 2 + un, s->pool + oldv, kept * sizeof(uint32_t));
+        s->pool[oldu - 2] = NONE;
+        s->V[u].cbeg = (uint32_t)(s->pool_size + 2);
+        s->V[u].ccap = cap;
+        s->V[u].ccnt = un + kept;
+        s->pool_size += 2 + (size_t)cap;
+        vb = oldv;
+    } else {
+        memmove(s->pool + s->V[u].cbeg + s->V[u].ccnt, s->pool + vb, kept * sizeof(uint32_t));
+        s->V[u].ccnt += kept;
     }
-    s->estate[e0] = EDGE_DEAD;
-    mdc__heap_remove(&s->heap, e0);
-    s->mark[v] = NONE;
+    s->pool[vb - 2] = NONE; /* v's block is free */
+    s->V[v].ccnt = s->V[v].ccap = 0;
 
-    /* 6. u's edges: new lengths; those left without triangles are skeletal */
-    prev = NONE;
-    for (x = s->ehead[u]; x != NONE; x = nx) {
-        uint32_t e = x >> 1, o;
-        nx = s->enext[x];
-        if (s->estate[e] != EDGE_LIVE) {
-            if (prev == NONE) s->ehead[u] = nx;
-            else s->enext[prev] = nx;
-            continue;
+    /* 6. move u to the midpoint; hand ATL(u,v), which collapsed onto the
+     * point, to the dying triangles' edge that is now shortest */
+    for (int k = 0; k < 3; ++k) s->V[u].pos[k] = 0.5 * (s->V[u].pos[k] + s->V[v].pos[k]);
+    if (s->E[e0].atl != NONE && s->ndying > 0) {
+        uint32_t best = s->dying[0].edge;
+        uint64_t bk = edge_key(s, best) >> 32;
+        for (size_t i = 1; i < s->ndying; ++i) {
+            uint32_t f = s->dying[i].edge;
+            uint64_t kk = edge_key(s, f) >> 32;
+            if (kk < bk || (kk == bk && f < best)) {
+                best = f;
+                bk = kk;
+            }
         }
-        o = s->ev[x ^ 1];
-        s->mark[o] = NONE;
-        if (s->elive[e] == 0) {
-            s->estate[e] = EDGE_SKELETAL;
-            mdc__heap_remove(&s->heap, e);
-            if (!add_skeletal(s, e, u, o)) return -1;
-            if (prev == NONE) s->ehead[u] = nx;
-            else s->enext[prev] = nx;
-            continue;
-        }
-        mdc__heap_update(&s->heap, edge_key(s, e));
-        prev = x;
+        s->E[best].atl = atl_join(s->T, s->E[best].atl, s->E[e0].atl);
+        s->E[e0].atl = NONE;
     }
+    SET_STATE(s->E[e0], EDGE_DEAD);
+
+    /* 7. u's live edges get their new lengths (each neighbour once: its
+     * mark is cleared when seen) */
+    ub = s->V[u].cbeg;
+    for (uint32_t i = 0; i < s->V[u].ccnt; ++i) {
+        uint32_t c = s->pool[ub + i], t = c / 3, k = c - 3 * t;
+        uint32_t k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
+        const ctri *T = &s->T[t];
+        uint32_t x1, x2;
+        if (T->dead) continue;
+        x1 = T->v[k1];
+        x2 = T->v[k2];
+        if (s->V[x1].mark != NONE) {
+            s->V[x1].mark = NONE;
+            if (!q_update(s, edge_key(s, T->e[k]))) return -1;
+        }
+        if (s->V[x2].mark != NONE) {
+            s->V[x2].mark = NONE;
+            if (!q_update(s, edge_key(s, T->e[k2]))) return -1;
+        }
+    }
+
+    /* 8. edges the dying triangles left without triangles are skeletal */
+    for (size_t i = 0; i < s->ndying; ++i) {
+        uint32_t f = s->dying[i].edge, o = s->dying[i].other;
+        s->V[o].mark = NONE;
+        if (EDGE_STATE(s->E[f]) == EDGE_LIVE && EDGE_LIVE_COUNT(s->E[f]) == 0) {
+            SET_STATE(s->E[f], EDGE_SKELETAL);
+            q_remove(s, f);
+            if (!add_skeletal(s, f, u, o)) return -1;
+        }
+    }
+    s->V[v].mark = NONE;
+    s->V[u].mark = NONE;
     return died;
 }
 
 static void state_free(cstate *s)
 {
     const mdc__alloc *al = s->al;
-    void *arrays[] = {s->pos,  s->chead, s->ccount, s->ehead, s->node,   s->vpend, s->mark,
-                      s->vpart, s->ctv,  s->cnext,  s->tdead, s->anext,  s->ev,    s->enext,
-                      s->elive, s->eatl, s->estate, s->npos,  s->npart,  s->sk,    s->vv,
-                      s->vnext, s->dying};
+    void *arrays[] = {s->V,  s->E,  s->T,     s->pool,  s->npos,    s->npart,  s->sk,
+                      s->vv, s->vnext, s->dying, s->q.key, s->q.sprev, s->q.snext};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i) mdc__free(al, arrays[i]);
-    mdc__heap_free(al, &s->heap);
 }
 
 void mdc__skel_free(const mdc__alloc *al, mdc__skel *s)
@@ -483,17 +807,35 @@ mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *
     memset(&s, 0, sizeof s);
     memset(&r, 0, sizeof r);
     s.al = al;
+    if (m->nf > LIVE_MASK) {
+        /* an edge's live-triangle count must fit its 30 bits */
+        return mdc__fail_simple(diag, MDC_ERROR_LIMIT_EXCEEDED,
+                                "contraction takes at most %u triangles", (unsigned)LIVE_MASK);
+    }
     if (!setup(&s, m, q)) goto fail;
-    for (size_t t = 0; t < m->nf; ++t) alive += !s.tdead[t];
+    for (size_t t = 0; t < m->nf; ++t) alive += !s.T[t].dead;
     next_report = report_every;
     if (mdc__report(progress, MDC_STAGE_CONTRACT, 0.0)) {
         st = MDC_ERROR_CANCELLED;
         goto fail;
     }
 
-    while (s.heap.size > 0) {
-        uint32_t e0 = mdc__heap_pop(&s.heap, NULL);
-        long died = contract_edge(&s, e0);
+    for (;;) {
+        int oom = 0;
+        uint32_t e0 = q_pop(&s, &oom);
+        long died;
+        if (oom) goto fail;
+        if (e0 == NONE) break;
+        /* The next contraction is most likely the new top, and the one
+         * after that one of its children: start loading their records
+         * while this one is worked on (the walks are latency bound). */
+        if (s.q.size > 0) {
+            const cedge *nx = &s.E[(uint32_t)s.q.key[0]];
+            PREFETCH(&s.V[nx->v[0]]);
+            PREFETCH(&s.V[nx->v[1]]);
+            for (size_t c = 1; c < 5 && c < s.q.size; ++c) PREFETCH(&s.E[(uint32_t)s.q.key[c]]);
+        }
+        died = contract_edge(&s, e0);
         if (died < 0) goto fail;
         done += (size_t)died;
         ++contractions;
@@ -509,7 +851,7 @@ mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *
      * contraction always freezes them through their last skeletal edge, so
      * this only guards the invariant. */
     for (size_t v = 0; v < s.nv; ++v)
-        if (s.vpend[v] != NONE && !freeze(&s, (uint32_t)v)) goto fail;
+        if (s.V[v].vpend != NONE && !freeze(&s, (uint32_t)v)) goto fail;
 
     /* gather: nodes, skeletal then virtual edges, ATLs in triangle order */
     r.nn = s.nn;
@@ -532,12 +874,12 @@ mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *
     }
     memset(r.tri_edge, 0xff, m->nf * sizeof(uint32_t));
     for (size_t i = 0; i < s.nsk; ++i) {
-        uint32_t tail = s.eatl[s.sk[3 * i + 2]], x = tail;
+        uint32_t tail = s.E[s.sk[3 * i + 2]].atl, x = tail;
         r.ev[2 * i] = s.sk[3 * i];
         r.ev[2 * i + 1] = s.sk[3 * i + 1];
         if (tail == NONE) continue;
         do {
-            x = s.anext[x];
+            x = s.T[x].anext;
             r.tri_edge[x] = (uint32_t)i;
         } while (x != tail);
     }
