@@ -152,7 +152,7 @@ size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const d
     double fmax = 0.0, floor_f;
     const double steep = 0.5; /* relative change of radius per radius travelled */
     const double ljump = log(1.0 + cp->jump);
-    size_t cap_end = 0;
+    size_t cap_end = 0, end_cap = n;
 
     if (n < 3) {
         if (n) memcpy(fs, f, n * sizeof(double));
@@ -175,30 +175,70 @@ size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const d
         double span = (t[i] + hw < t[n - 1] ? t[i] + hw : t[n - 1]) - (t[i] - hw > t[0] ? t[i] - hw : t[0]);
         slope[i] = span > 0 ? (b - a) / span * rho[i] : 0.0;
     }
-    /* The cap: from the start, F grows from a point to the first cross-
-     * section of the part. That rise is the start, not a critical point;
-     * it ends where the growth stops being steep. */
-    while (cap_end < n && slope[cap_end] >= steep) ++cap_end;
+    /* The cap: near the start F grows from a point to the first cross-
+     * section of the part, and nothing there is a critical point. The
+     * profile means something once the plane has travelled one local
+     * radius, which for a round end is where it reaches full width. */
+    while (cap_end < n && t[cap_end] - t[0] < rho[cap_end]) ++cap_end;
+    while (end_cap > cap_end && t[n - 1] - t[end_cap - 1] < rho[end_cap - 1]) --end_cap;
 
     for (size_t i = cap_end; i < n;) {
-        size_t j, a, b;
+        size_t j, a, b, steepest, cut;
         int sign;
+        double base, far, mag;
         if (fabs(slope[i]) < steep) {
             ++i;
             continue;
         }
+        /* the steep core of a transition, and its steepest sample */
         sign = slope[i] > 0 ? 1 : -1;
         j = i;
-        while (j + 1 < n && slope[j + 1] * sign >= 0.5 * steep) ++j;
-        /* extend to where the change flattens out */
-        a = i;
-        while (a > cap_end && slope[a - 1] * sign > 0.25 * steep) --a;
-        b = j;
-        while (b + 1 < n && slope[b + 1] * sign > 0.25 * steep) ++b;
-        if (fabs(lg[b] - lg[a]) >= ljump) {
-            uint32_t at = (uint32_t)(sign > 0 ? a : b);
-            if (ncut == 0 || at > cuts[ncut - 1]) {
-                cuts[ncut] = at;
+        steepest = i;
+        while (j + 1 < n && slope[j + 1] * sign >= steep) {
+            ++j;
+            if (slope[j] * sign > slope[steepest] * sign) steepest = j;
+        }
+        /* the level on the thin side (before a rise, after a fall) and the
+         * level one local radius into the thick side */
+        if (sign > 0) {
+            double r = rho[i];
+            a = i;
+            while (a > cap_end && t[a] > t[i] - r) --a;
+            base = lg[a];
+            for (size_t k = a; k <= i; ++k)
+                if (lg[k] < base) base = lg[k];
+            b = j;
+            far = lg[j];
+            while (b + 1 < n && t[b + 1] <= t[j] + rho[j]) {
+                ++b;
+                if (lg[b] > far) far = lg[b];
+            }
+            mag = far - base;
+            /* the knee: walking back from the steepest point to where F is
+             * back near the thin side's level */
+            cut = steepest;
+            while (cut > a && lg[cut] > base + 0.25 * mag) --cut;
+        } else {
+            double r = rho[j];
+            b = j;
+            while (b + 1 < n && t[b + 1] < t[j] + r) ++b;
+            base = lg[b];
+            for (size_t k = j; k <= b; ++k)
+                if (lg[k] < base) base = lg[k];
+            a = i;
+            far = lg[i];
+            while (a > cap_end && t[a - 1] >= t[i] - rho[i]) {
+                --a;
+                if (lg[a] > far) far = lg[a];
+            }
+            mag = far - base;
+            cut = steepest;
+            while (cut < b && lg[cut] > base + 0.25 * mag) ++cut;
+        }
+        /* a fall near the end is the far end's cap closing, not a cut */
+        if (mag >= ljump && cut >= cap_end && (sign > 0 || cut < end_cap)) {
+            if (ncut == 0 || cut > cuts[ncut - 1]) {
+                cuts[ncut] = (uint32_t)cut;
                 kinds[ncut] = 1;
                 ++ncut;
             }
@@ -208,7 +248,7 @@ size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const d
                 return ncut;
             }
         }
-        i = b + 1;
+        i = j + 1;
     }
     (void)gap;
     return ncut;
@@ -216,16 +256,12 @@ size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const d
 
 /* ---- the sweep ----------------------------------------------------------- */
 
+/* One piece of a cross-section loop: the plane's crossing of a triangle,
+ * from where the walk entered it to where it left. */
 typedef struct seg {
     uint32_t tri;
-    uint32_t e[2];      /* crossing edges */
-    double p[2][3];     /* their crossing points */
-    uint8_t used;
+    double a[3], b[3];
 } seg;
-
-typedef struct erec {
-    uint32_t s[2];      /* up to two segments through the edge */
-} erec;
 
 typedef struct sstate {
     mdc_decomp *d;
@@ -239,14 +275,9 @@ typedef struct sstate {
     uint8_t *state;       /* nf: 1 front, 2 swept */
     uint8_t *valid;       /* nf: three distinct vertices */
     double *area;         /* nf */
-    uint32_t *estamp;     /* ne */
-    uint32_t *eslot;      /* ne */
-    erec *er;
-    size_t ner, cer;
-    seg *segs;
+    uint32_t *secstamp;   /* nf: step at which a loop walk used the triangle */
+    seg *segs;            /* one loop in walking order */
     size_t nseg, cseg;
-    uint32_t *order;      /* segment order of one loop */
-    size_t corder;
     vec32 front, nfront, stack, visited;
     double visited_area;  /* surface the current sweep has reached */
     double median_edge;
@@ -366,165 +397,164 @@ typedef struct section {
     double ns[3];       /* orientation estimate, aligned with n; zero if none */
 } section;
 
-static int edge_record(sstate *s, uint32_t e, uint32_t segi)
+/* Where the plane crosses triangle t: 0 when it does not straddle it;
+ * otherwise the two crossed edges and their crossing points. */
+static int tri_cut(const sstate *s, uint32_t t, const double *p, const double *n, uint32_t e[2],
+                   double pt[2][3])
 {
-    erec *r;
-    if (s->estamp[e] != s->step) {
-        if (!grow(s->al, (void **)&s->er, &s->cer, s->ner + 1, sizeof(erec))) return 0;
-        s->estamp[e] = s->step;
-        s->eslot[e] = (uint32_t)s->ner;
-        s->er[s->ner].s[0] = segi;
-        s->er[s->ner].s[1] = NONE;
-        s->ner++;
-        return 1;
+    const mdc_mesh *m = s->m;
+    double dv[3];
+    int below = classify(s, t, p, n, dv), nce = 0;
+    if (below == 0 || below == 3) return 0;
+    for (int k = 0; k < 3 && nce < 2; ++k) {
+        int k2 = (k + 1) % 3;
+        if ((dv[k] < 0.0) != (dv[k2] < 0.0)) {
+            const double *x = s->q + 3 * (size_t)m->tri[3 * (size_t)t + k];
+            const double *y = s->q + 3 * (size_t)m->tri[3 * (size_t)t + k2];
+            double w = dv[k] / (dv[k] - dv[k2]);
+            for (int c = 0; c < 3; ++c) pt[nce][c] = x[c] + (y[c] - x[c]) * w;
+            e[nce++] = m->face_edge[3 * (size_t)t + k];
+        }
     }
-    r = &s->er[s->eslot[e]];
-    if (r->s[1] == NONE) r->s[1] = segi;
-    return 1;
+    return nce == 2;
 }
 
-static uint32_t other_seg(const sstate *s, uint32_t e, uint32_t from)
+/* The unassigned triangle on the other side of edge e that no loop has
+ * used in this step, or NONE. */
+static uint32_t across(const sstate *s, uint32_t t, uint32_t e)
 {
-    const erec *r;
-    if (s->estamp[e] != s->step) return NONE;
-    r = &s->er[s->eslot[e]];
-    if (r->s[0] == from) return r->s[1];
-    if (r->s[1] == from) return r->s[0];
+    const mdc_mesh *m = s->m;
+    for (uint32_t i = m->edge_face_off[e]; i < m->edge_face_off[e + 1]; ++i) {
+        uint32_t g = m->edge_face[i];
+        if (g != t && s->d->tri_comp[g] == NONE && s->valid[g] && s->secstamp[g] != s->step) return g;
+    }
     return NONE;
 }
 
-/* Cuts the front with the plane: segments, chained into loops through the
- * edges they cross. */
+static int edge_of(const sstate *s, uint32_t t, uint32_t e)
+{
+    const uint32_t *fe = s->m->face_edge + 3 * (size_t)t;
+    return fe[0] == e || fe[1] == e || fe[2] == e;
+}
+
+/* A triangle a loop walked into joins the sweep if it was not in it. */
+static int adopt(sstate *s, uint32_t g, uint32_t sample)
+{
+    if (s->stamp[g] == s->cur) return 1;
+    s->stamp[g] = s->cur;
+    s->front_at[g] = sample;
+    s->state[g] = 1;
+    s->visited_area += s->area[g];
+    return vec_push(s->al, &s->visited, g) && vec_push(s->al, &s->nfront, g);
+}
+
+/* Walks from triangle `from` through edge `via` while the plane keeps
+ * crossing unassigned triangles, appending segments (forward) or
+ * collecting them for prepending (backward). Returns 1 when the walk came
+ * back to `start` (a closed loop), 0 when it ended open, -1 on no memory. */
+static int walk(sstate *s, uint32_t start, uint32_t from, uint32_t via, const double *via_pt,
+                const double *p, const double *n, uint32_t sample, int forward)
+{
+    double cur_pt[3];
+    memcpy(cur_pt, via_pt, sizeof cur_pt);
+    for (;;) {
+        uint32_t g = across(s, from, via), ge[2];
+        double gp[2][3];
+        seg *sg;
+        int k;
+        if (g == NONE) return from != start && edge_of(s, start, via) ? 1 : 0;
+        s->secstamp[g] = s->step;
+        if (!tri_cut(s, g, p, n, ge, gp)) return 0; /* cannot happen: g holds the crossed edge */
+        if (!adopt(s, g, sample)) return -1;
+        k = ge[0] == via ? 1 : 0;
+        if (!grow(s->al, (void **)&s->segs, &s->cseg, s->nseg + 1, sizeof(seg))) return -1;
+        sg = &s->segs[s->nseg++];
+        sg->tri = g;
+        if (forward) {
+            memcpy(sg->a, cur_pt, sizeof sg->a);
+            memcpy(sg->b, gp[k], sizeof sg->b);
+        } else {
+            memcpy(sg->a, gp[k], sizeof sg->a);
+            memcpy(sg->b, cur_pt, sizeof sg->b);
+        }
+        memcpy(cur_pt, gp[k], sizeof cur_pt);
+        from = g;
+        via = ge[k];
+    }
+}
+
+/* Cuts the front with the plane and measures the loops of the cut, walked
+ * through adjacency over unassigned triangles. */
 static int cross_section(sstate *s, const double *p, const double *n, mdc_sweep_measure measure,
-                         section *out)
+                         uint32_t sample, section *out)
 {
     const mdc_mesh *m = s->m;
-    double total = 0.0, gaps = 0.0, cw = 0.0;
+    double total = 0.0, gaps = 0.0, cw = 0.0, outline = 0.0;
     double lens[64];
-    size_t nloops = 0;
-    double loop_len_sum = 0.0;
+    size_t nloops = 0, nstart = s->front.n;
     memset(out, 0, sizeof *out);
-    s->nseg = 0;
-    s->ner = 0;
     s->step++;
     if (s->step == 0) {
-        /* the stamp wrapped: forget every old record */
-        memset(s->estamp, 0xff, m->ne * sizeof(uint32_t));
+        /* the stamp wrapped: forget every old mark */
+        memset(s->secstamp, 0, m->nf * sizeof(uint32_t));
         s->step = 1;
     }
-    for (size_t i = 0; i < s->front.n; ++i) {
-        uint32_t t = s->front.v[i], ce[2], nce = 0;
-        double dv[3];
-        int below = classify(s, t, p, n, dv);
-        seg *sg;
-        if (below == 0 || below == 3) continue;
+    for (size_t i = 0; i < nstart; ++i) {
+        uint32_t t0 = s->front.v[i], e0[2];
+        double p0[2][3], len = 0.0, area2[3] = {0, 0, 0}, nsum[3] = {0, 0, 0}, cen[3] = {0, 0, 0};
+        size_t nfwd, no;
+        int closed;
+        if (s->secstamp[t0] == s->step || s->d->tri_comp[t0] != NONE) continue;
+        if (!tri_cut(s, t0, p, n, e0, p0)) continue;
+        s->secstamp[t0] = s->step;
+        /* backward part first (collected reversed), then t0, then forward */
+        s->nseg = 0;
+        closed = walk(s, t0, t0, e0[0], p0[0], p, n, sample, 0);
+        if (closed < 0) return 0;
+        {
+            /* reverse the backward part into walking order */
+            for (size_t a = 0, b = s->nseg; a + 1 < b; ++a, --b) {
+                seg tmp = s->segs[a];
+                s->segs[a] = s->segs[b - 1];
+                s->segs[b - 1] = tmp;
+            }
+        }
         if (!grow(s->al, (void **)&s->segs, &s->cseg, s->nseg + 1, sizeof(seg))) return 0;
-        sg = &s->segs[s->nseg];
-        for (int k = 0; k < 3 && nce < 2; ++k) {
-            int k2 = (k + 1) % 3;
-            if ((dv[k] < 0.0) != (dv[k2] < 0.0)) {
-                const double *a = s->q + 3 * (size_t)m->tri[3 * (size_t)t + k];
-                const double *b = s->q + 3 * (size_t)m->tri[3 * (size_t)t + k2];
-                double w = dv[k] / (dv[k] - dv[k2]);
-                for (int c = 0; c < 3; ++c) sg->p[nce][c] = a[c] + (b[c] - a[c]) * w;
-                ce[nce++] = m->face_edge[3 * (size_t)t + k];
-            }
-        }
-        if (nce != 2) continue;
-        sg->tri = t;
-        sg->e[0] = ce[0];
-        sg->e[1] = ce[1];
-        sg->used = 0;
-        if (!edge_record(s, ce[0], (uint32_t)s->nseg) || !edge_record(s, ce[1], (uint32_t)s->nseg)) return 0;
+        s->segs[s->nseg].tri = t0;
+        memcpy(s->segs[s->nseg].a, p0[0], sizeof p0[0]);
+        memcpy(s->segs[s->nseg].b, p0[1], sizeof p0[1]);
         s->nseg++;
-    }
-    if (!grow(s->al, (void **)&s->order, &s->corder, s->nseg + 1, sizeof(uint32_t))) return 0;
-
-    for (size_t s0 = 0; s0 < s->nseg; ++s0) {
-        size_t no = 0, head;
-        uint32_t cur, via;
-        int closed = 0;
-        double len = 0.0, area2[3] = {0, 0, 0}, nsum[3] = {0, 0, 0}, cen[3] = {0, 0, 0};
-        double ends[2][3];
-        if (s->segs[s0].used) continue;
-        /* walk backwards from s0 through e[0], then forwards through e[1]:
-         * order[] holds the loop in one consistent direction */
-        s->segs[s0].used = 1;
-        cur = (uint32_t)s0;
-        via = s->segs[s0].e[0];
-        head = s->nseg; /* build the backward part from the end of order[] */
-        for (;;) {
-            uint32_t nx = other_seg(s, via, cur);
-            if (nx == NONE) break;
-            if (nx == s0) {
-                closed = 1;
-                break;
-            }
-            if (s->segs[nx].used) break;
-            s->segs[nx].used = 1;
-            s->order[--head] = nx;
-            via = s->segs[nx].e[0] == via ? s->segs[nx].e[1] : s->segs[nx].e[0];
-            cur = nx;
-        }
-        /* move the backward part to the front of order[] */
-        for (size_t i = head; i < s->nseg; ++i) s->order[no++] = s->order[i];
-        s->order[no++] = (uint32_t)s0;
+        nfwd = s->nseg;
         if (!closed) {
-            cur = (uint32_t)s0;
-            via = s->segs[s0].e[1];
-            for (;;) {
-                uint32_t nx = other_seg(s, via, cur);
-                if (nx == NONE || nx == s0 || s->segs[nx].used) break;
-                s->segs[nx].used = 1;
-                s->order[no++] = nx;
-                via = s->segs[nx].e[0] == via ? s->segs[nx].e[1] : s->segs[nx].e[0];
-                cur = nx;
-            }
+            int r = walk(s, t0, t0, e0[1], p0[1], p, n, sample, 1);
+            if (r < 0) return 0;
         }
-        /* measure the loop; its points in walking order */
-        for (size_t i = 0; i < no; ++i) {
-            const seg *sg = &s->segs[s->order[i]];
-            double dd[3] = {sg->p[1][0] - sg->p[0][0], sg->p[1][1] - sg->p[0][1], sg->p[1][2] - sg->p[0][2]};
+        (void)nfwd;
+        no = s->nseg;
+        for (size_t k = 0; k < no; ++k) {
+            const seg *sg = &s->segs[k];
+            double dd[3] = {sg->b[0] - sg->a[0], sg->b[1] - sg->a[1], sg->b[2] - sg->a[2]};
             double l = norm3(dd), c3[3];
             len += l;
-            for (int c = 0; c < 3; ++c) cen[c] += l * 0.5 * (sg->p[0][c] + sg->p[1][c]);
-            cross3(sg->p[0], sg->p[1], c3);
-            /* orientation of the segment does not matter for |area| only
-             * if consistent; segments are oriented by their edge order, so
-             * orient each along the walk */
-            {
-                const double *a = sg->p[0], *b = sg->p[1];
-                if (i + 1 < no) {
-                    const seg *nx = &s->segs[s->order[i + 1]];
-                    if (nx->e[0] == sg->e[0] || nx->e[1] == sg->e[0]) {
-                        a = sg->p[1];
-                        b = sg->p[0];
-                    }
-                } else if (i > 0) {
-                    const seg *pv = &s->segs[s->order[i - 1]];
-                    if (pv->e[0] == sg->e[1] || pv->e[1] == sg->e[1]) {
-                        a = sg->p[1];
-                        b = sg->p[0];
-                    }
-                }
-                cross3(a, b, c3);
-                if (i == 0) memcpy(ends[0], a, sizeof ends[0]);
-                if (i + 1 == no) memcpy(ends[1], b, sizeof ends[1]);
-            }
+            for (int c = 0; c < 3; ++c) cen[c] += l * 0.5 * (sg->a[c] + sg->b[c]);
+            cross3(sg->a, sg->b, c3);
             for (int c = 0; c < 3; ++c) area2[c] += c3[c];
-            if (i + 1 < no || closed) {
+            if (k + 1 < no || (closed && no > 1)) {
                 double n1[3], n2[3], x[3];
                 tri_normal(s->q, m->tri + 3 * (size_t)sg->tri, n1);
-                tri_normal(s->q, m->tri + 3 * (size_t)s->segs[s->order[(i + 1) % no]].tri, n2);
+                tri_normal(s->q, m->tri + 3 * (size_t)s->segs[(k + 1) % no].tri, n2);
                 cross3(n1, n2, x);
                 for (int c = 0; c < 3; ++c) nsum[c] += x[c];
             }
         }
-        if (!closed && no > 0) {
-            double dd[3] = {ends[1][0] - ends[0][0], ends[1][1] - ends[0][1], ends[1][2] - ends[0][2]};
+        if (!closed) {
+            const double *st0 = s->segs[0].a, *en = s->segs[no - 1].b;
+            double dd[3] = {st0[0] - en[0], st0[1] - en[1], st0[2] - en[2]}, c3[3];
             gaps += norm3(dd);
+            cross3(en, st0, c3); /* close the polygon with the chord */
+            for (int c = 0; c < 3; ++c) area2[c] += c3[c];
         }
-        /* each loop's n_s contribution points along n */
+        /* each loop's n_s points along n, whichever way it was walked */
         if (dot3(nsum, n) < 0) {
             nsum[0] = -nsum[0];
             nsum[1] = -nsum[1];
@@ -532,15 +562,12 @@ static int cross_section(sstate *s, const double *p, const double *n, mdc_sweep_
         }
         if (closed)
             for (int c = 0; c < 3; ++c) out->ns[c] += nsum[c];
-        if (measure == MDC_MEASURE_AREA) {
-            double a = 0.5 * fabs(dot3(area2, n));
-            total += a;
-            if (nloops < 64) lens[nloops] = a;
-        } else {
-            total += len;
-            if (nloops < 64) lens[nloops] = len;
+        {
+            double meas = measure == MDC_MEASURE_AREA ? 0.5 * fabs(dot3(area2, n)) : len;
+            total += meas;
+            if (nloops < 64) lens[nloops] = meas;
         }
-        loop_len_sum += len;
+        outline += len;
         for (int c = 0; c < 3; ++c) out->centroid[c] += cen[c];
         cw += len;
         ++nloops;
@@ -549,11 +576,15 @@ static int cross_section(sstate *s, const double *p, const double *n, mdc_sweep_
     for (size_t i = 0; i < nloops && i < 64; ++i)
         if (lens[i] >= 0.05 * total) out->h++;
     if (nloops > 64) out->h += (uint32_t)(nloops - 64);
-    out->gap = loop_len_sum + gaps > 0 ? gaps / (loop_len_sum + gaps) : 0.0;
+    out->gap = outline + gaps > 0 ? gaps / (outline + gaps) : 0.0;
     if (cw > 0)
         for (int c = 0; c < 3; ++c) out->centroid[c] /= cw;
     else
         memcpy(out->centroid, p, sizeof out->centroid);
+    /* triangles the walks adopted joined the front */
+    for (size_t i = 0; i < s->nfront.n; ++i)
+        if (!vec_push(s->al, &s->front, s->nfront.v[i])) return 0;
+    s->nfront.n = 0;
     return 1;
 }
 
@@ -615,6 +646,17 @@ static double median_edge_length(const mdc__alloc *al, const mdc_mesh *m, const 
     return med;
 }
 
+/* Median of the first n values (copied into the sample scratch). */
+static double median_of(sstate *s, const double *v, size_t n)
+{
+    double med;
+    if (n == 0) return 0.0;
+    memcpy(s->sfs, v, n * sizeof(double));
+    qsort(s->sfs, n, sizeof(double), cmp_double);
+    med = s->sfs[n / 2];
+    return med;
+}
+
 static int add_component(sstate *s, uint32_t branch, double t0, double t1)
 {
     if (s->ncomp == s->ccomp) {
@@ -643,7 +685,7 @@ static int sweep_branch(sstate *s, uint32_t b)
     const mdc__branches *br = &d->br;
     const mdc_decomp_params *pp = &d->params;
     uint32_t leaf = br->leaf[b], seedt = NONE;
-    double n[3], p[3], seed_d = DBL_MAX, t = 0.0, budget;
+    double n[3], p[3], seed_d = DBL_MAX, t = 0.0, budget, t_stop = -1.0, area_stop = 0.0;
     const double *lp = sk->npos + 3 * (size_t)leaf, *ep = sk->npos + 3 * (size_t)br->end[b];
     size_t max_steps = 4 * (size_t)m->nf + 1000, nsteps = 0;
     uint32_t sample = 0;
@@ -700,13 +742,16 @@ static int sweep_branch(sstate *s, uint32_t b)
         if (pp->advance == MDC_ADVANCE_FIXED) {
             delta = pp->fixed_step * s->median_edge;
         } else {
+            /* the nearest vertex above; a floor keeps a plane that turned
+             * about its centre from crawling over vertices it just left */
+            const double floor_step = 0.05 * (s->median_edge > 0 ? s->median_edge : 1e-9);
             for (size_t i = 0; i < s->front.n; ++i) {
                 double dv[3];
                 classify(s, s->front.v[i], p, n, dv);
                 for (int k = 0; k < 3; ++k)
-                    if (dv[k] > 0.0 && dv[k] < delta) delta = dv[k];
+                    if (dv[k] > floor_step && dv[k] < delta) delta = dv[k];
             }
-            if (delta == DBL_MAX) delta = 1e-9 * (s->median_edge > 0 ? s->median_edge : 1.0);
+            if (delta == DBL_MAX) delta = floor_step;
         }
         if (!(delta > 0.0)) delta = 1e-9;
         for (int c = 0; c < 3; ++c) p[c] += delta * n[c];
@@ -730,7 +775,8 @@ static int sweep_branch(sstate *s, uint32_t b)
             s->nfront = tmp;
         }
         /* 3. the cross-section */
-        if (!cross_section(s, p, n, pp->measure, &sec)) return 0;
+        s->nfront.n = 0;
+        if (!cross_section(s, p, n, pp->measure, sample, &sec)) return 0;
         if (!push_sample(s, t, sec.f, sec.h, sec.gap, sec.centroid, n)) return 0;
 
         /* 4. orientation: towards the natural axis of the volume, bounded */
@@ -744,12 +790,20 @@ static int sweep_branch(sstate *s, uint32_t b)
         }
 
         /* 5. stop: the branch is done when its end is behind the plane, or
-         * the sweep has covered far more than the branch's own surface */
-        {
+         * the sweep has covered far more than the branch's own surface.
+         * It then goes on for two radii of its typical cross-section, so
+         * that the profile shows what lies just past that point. */
+        if (t_stop < 0.0) {
             double de[3] = {ep[0] - p[0], ep[1] - p[1], ep[2] - p[2]};
-            if (dot3(de, n) < 0.0 && t > 0.5 * br->length[b]) break;
+            if ((dot3(de, n) < 0.0 && t > 0.5 * br->length[b]) || s->visited_area > budget) {
+                double med = median_of(s, s->sf, s->ns);
+                double r = pp->measure == MDC_MEASURE_AREA ? sqrt(med / PI) : med / (2.0 * PI);
+                t_stop = t + 2.0 * r + 2.0 * s->median_edge;
+                area_stop = 4.0 * s->visited_area + budget;
+            }
+        } else if (t >= t_stop || s->visited_area > area_stop) {
+            break;
         }
-        if (s->visited_area > budget) break;
     }
     return 1;
 }
@@ -815,8 +869,8 @@ static int save_samples(sstate *s, const uint32_t *crit)
 static void sstate_free(sstate *s)
 {
     const mdc__alloc *al = s->al;
-    void *a[] = {s->stamp, s->front_at, s->state, s->valid, s->area, s->estamp, s->eslot, s->er,
-                 s->segs, s->order, s->front.v, s->nfront.v, s->stack.v, s->visited.v, s->st,
+    void *a[] = {s->stamp, s->front_at, s->state, s->valid, s->area, s->secstamp,
+                 s->segs, s->front.v, s->nfront.v, s->stack.v, s->visited.v, s->st,
                  s->sf, s->sg, s->sp, s->sn, s->sfs, s->sh, s->comp_branch, s->comp_t0, s->comp_t1};
     for (size_t i = 0; i < sizeof a / sizeof a[0]; ++i) mdc__free(al, a[i]);
     mdc__buf_free(al, &s->all);
@@ -843,14 +897,12 @@ mdc_status mdc__sweep_all(mdc_decomp *d, const mdc__progress *prog, mdc_diag *di
     s.state = (uint8_t *)mdc__calloc_array(al, m->nf ? m->nf : 1, 1);
     s.valid = (uint8_t *)mdc__malloc_array(al, m->nf ? m->nf : 1, 1);
     s.area = (double *)mdc__malloc_array(al, m->nf ? m->nf : 1, sizeof(double));
-    s.estamp = (uint32_t *)mdc__malloc_array(al, m->ne ? m->ne : 1, sizeof(uint32_t));
-    s.eslot = (uint32_t *)mdc__malloc_array(al, m->ne ? m->ne : 1, sizeof(uint32_t));
+    s.secstamp = (uint32_t *)mdc__calloc_array(al, m->nf ? m->nf : 1, sizeof(uint32_t));
     d->sw.sample_off = (uint32_t *)mdc__calloc_array(al, d->br.nb + 1, sizeof(uint32_t));
-    if (!d->tri_comp || !s.stamp || !s.front_at || !s.state || !s.valid || !s.area || !s.estamp ||
-        !s.eslot || !d->sw.sample_off)
+    if (!d->tri_comp || !s.stamp || !s.front_at || !s.state || !s.valid || !s.area || !s.secstamp ||
+        !d->sw.sample_off)
         goto done;
     memset(d->tri_comp, 0xff, (m->nf ? m->nf : 1) * sizeof(uint32_t));
-    memset(s.estamp, 0xff, (m->ne ? m->ne : 1) * sizeof(uint32_t));
     for (size_t t = 0; t < m->nf; ++t) {
         const uint32_t *tv = m->tri + 3 * t;
         s.valid[t] = (uint8_t)(tv[0] != tv[1] && tv[1] != tv[2] && tv[0] != tv[2]);
