@@ -33,6 +33,7 @@ void mdx_render_options_init(mdx_render_options *o)
     o->azimuth = 30.0;
     o->elevation = 20.0;
     o->supersample = 3;
+    o->up_axis = 1;
     o->outlines = 1;
     o->recolor = 1;
     o->line_depth = MDC_LINES_XRAY;
@@ -72,6 +73,7 @@ int mdx_render_mesh_png(const char *path, const mdc_mesh *mesh, const uint32_t *
     p.shading = o.flat ? MDC_SHADING_FLAT : MDC_SHADING_SMOOTH;
     p.projection = o.perspective ? MDC_PROJECTION_PERSPECTIVE : MDC_PROJECTION_ORTHOGRAPHIC;
     p.line_depth = o.line_depth;
+    p.up_axis = o.up_axis;
     if (labels) {
         if (label_count == nf) {
             p.face_labels = labels;

@@ -29,6 +29,7 @@ typedef struct mdx_render_options {
     int recolor;
     int flat;                 /* flat instead of smooth shading (0) */
     int perspective;          /* perspective instead of orthographic (0) */
+    int up_axis;              /* 0 x, 1 y (default), 2 z: which way is up */
     /* MDC_LINES_XRAY (default): lines hidden by the surface are drawn
      * faintly, so that a skeleton inside the mesh shows. */
     mdc_render_line_depth line_depth;
