@@ -299,7 +299,7 @@ int mdc__shape_revolution(const mdc__alloc *al, const char *name, double target_
         }
         h *= sqrt(faces / target_faces);
     }
-    h = best_h;
+    h = quantize(best_h);
     ns = sample_profile(pf, h * c30, NULL);
     mdc__free(al, s);
     s = (sample *)mdc__malloc_array(al, ns, sizeof *s);
