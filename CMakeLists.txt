@@ -57,6 +57,11 @@ endif()
 set(MDC_SOURCES
   src/common.c
   src/mesh.c
+  src/shapes.c
+  src/shapes_rev.c
+  src/shapes_field.c
+  src/shapes_mt.c
+  src/shapes_remesh.c
   src/metrics.c
   src/heap.c
   src/contract.c

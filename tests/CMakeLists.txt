@@ -32,6 +32,9 @@ endfunction()
 # ---- foundation (mesh model, API) ----
 mdc_add_test(mesh)
 
+# ---- synthetic shapes ----
+mdc_add_test(shapes)
+
 # ---- skeleton: contraction, tree, branches ----
 mdc_add_test(skeleton)
 
