@@ -30,6 +30,8 @@
 #define MAX_VIEWS 16u
 #define MAX_SUPERSAMPLE 8u
 #define MAX_LINE_WIDTH 256.0
+/* recolouring draws on at least this many palette entries */
+#define PALETTE_MIN 12u
 
 /* ---- palette ------------------------------------------------------------- */
 
@@ -129,10 +131,11 @@ static size_t find_u32(const uint32_t *a, size_t n, uint32_t v)
 int mdc__recolor_labels(const mdc__alloc *al, const uint32_t *tri, size_t nf,
                         const uint32_t *labels, uint32_t **out_labels)
 {
-    uint32_t *uniq = NULL, *out = NULL, *color = NULL, *adj_off = NULL;
+    uint32_t *uniq = NULL, *out = NULL, *color = NULL;
     uint64_t *slot_key = NULL, *pairs = NULL;
     uint32_t *slot_lab = NULL, *stamp = NULL;
-    size_t nu = 0, npairs = 0, cap = 0, mask, nslots, ne;
+    size_t *adj_off = NULL, *uses = NULL;
+    size_t nu = 0, npairs = 0, cap = 0, mask, nslots, ne, maxdeg = 0, ncolors;
     int ok = 0;
 
     uniq = (uint32_t *)mdc__malloc_array(al, nf, sizeof *uniq);
@@ -188,24 +191,42 @@ int mdc__recolor_labels(const mdc__alloc *al, const uint32_t *tri, size_t nf,
     slot_key = NULL;
     mdc__free(al, slot_lab);
     slot_lab = NULL;
-    if (npairs) qsort(pairs, npairs, sizeof *pairs, cmp_u64);
+    if (npairs) {
+        /* one entry per neighbour: degrees then bound the palette */
+        size_t k = 1;
+        qsort(pairs, npairs, sizeof *pairs, cmp_u64);
+        for (size_t i = 1; i < npairs; ++i)
+            if (pairs[i] != pairs[k - 1]) pairs[k++] = pairs[i];
+        npairs = k;
+    }
 
-    adj_off = (uint32_t *)mdc__calloc_array(al, nu + 1, sizeof *adj_off);
-    color = (uint32_t *)mdc__malloc_array(al, nu, sizeof *color);
-    stamp = (uint32_t *)mdc__malloc_array(al, nu + 1, sizeof *stamp);
-    if (!adj_off || !color || !stamp) goto done;
+    adj_off = (size_t *)mdc__calloc_array(al, nu + 1, sizeof *adj_off);
+    color = (uint32_t *)mdc__malloc_array(al, nu ? nu : 1, sizeof *color);
+    stamp = (uint32_t *)mdc__malloc_array(al, nu + PALETTE_MIN + 1, sizeof *stamp);
+    uses = (size_t *)mdc__calloc_array(al, nu + PALETTE_MIN + 1, sizeof *uses);
+    if (!adj_off || !color || !stamp || !uses) goto done;
     for (size_t i = 0; i < npairs; ++i) adj_off[(pairs[i] >> 32) + 1]++;
-    for (size_t i = 0; i < nu; ++i) adj_off[i + 1] += adj_off[i];
-    for (size_t i = 0; i <= nu; ++i) stamp[i] = UINT32_MAX;
+    for (size_t i = 0; i < nu; ++i) {
+        if (adj_off[i + 1] > maxdeg) maxdeg = adj_off[i + 1];
+        adj_off[i + 1] += adj_off[i];
+    }
+    /* Enough entries that every label has a free one; at least the first
+     * dozen, whose colours are the most distinct. Among the entries no
+     * coloured neighbour has, take the least used so far: parts that do
+     * not touch (the legs of an animal) then get different colours too,
+     * not only neighbours. */
+    ncolors = maxdeg + 1 > PALETTE_MIN ? maxdeg + 1 : PALETTE_MIN;
+    for (size_t i = 0; i < ncolors; ++i) stamp[i] = UINT32_MAX;
     for (size_t u = 0; u < nu; ++u) {
-        uint32_t c = 0;
-        /* mark colours of already coloured neighbours; stamp[c] == u marks c */
+        size_t best = SIZE_MAX;
         for (size_t i = adj_off[u]; i < adj_off[u + 1]; ++i) {
             uint32_t v = (uint32_t)(pairs[i] & 0xffffffffu);
-            if (v < u && color[v] <= nu) stamp[color[v]] = (uint32_t)u;
+            if (v < u) stamp[color[v]] = (uint32_t)u;
         }
-        while (stamp[c] == (uint32_t)u) ++c;
-        color[u] = c;
+        for (size_t c = 0; c < ncolors; ++c)
+            if (stamp[c] != (uint32_t)u && (best == SIZE_MAX || uses[c] < uses[best])) best = c;
+        color[u] = (uint32_t)best;
+        uses[best]++;
     }
     for (size_t f = 0; f < nf; ++f)
         out[f] = labels[f] == UINT32_MAX ? UINT32_MAX : color[find_u32(uniq, nu, labels[f])];
@@ -218,6 +239,7 @@ done:
     mdc__free(al, color);
     mdc__free(al, adj_off);
     mdc__free(al, stamp);
+    mdc__free(al, uses);
     mdc__free(al, slot_key);
     mdc__free(al, slot_lab);
     mdc__free(al, pairs);
@@ -692,68 +714,104 @@ static double edge_distance(const double *a, const double *b, double x, double y
     return fabs(ex * (y - a[1]) - ey * (x - a[0])) / l;
 }
 
+/* What shading needs of one triangle, computed once for the run of samples
+ * it covers. */
+typedef struct tri_shade {
+    uint32_t t;
+    const uint32_t *f;
+    const double *s0, *s1, *s2; /* screen corners */
+    double area;
+    double nw[3];               /* unit face normal in the world, toward the eye */
+    double base[3];             /* face colour in linear light */
+    unsigned char flat[3];      /* the sample colour with the face normal */
+} tri_shade;
+
+static void light_rgb(const ctx *c, const view *v, const tri_shade *ts, const double *nw,
+                      unsigned char *out)
+{
+    double n[3], nd, diff, spec, amb = 0.16, kd = 0.84;
+    n[0] = dot3(v->right, nw);
+    n[1] = dot3(v->up, nw);
+    n[2] = dot3(v->back, nw);
+    nd = dot3(n, c->light);
+    diff = 0.7 * (nd > 0.0 ? nd : 0.0) + 0.3 * (n[2] > 0.0 ? n[2] : 0.0);
+    nd = dot3(n, c->half);
+    spec = nd > 0.0 ? nd : 0.0;
+    spec *= spec; /* ^2 */
+    spec *= spec; /* ^4 */
+    spec *= spec; /* ^8 */
+    spec *= spec; /* ^16 */
+    spec *= spec; /* ^32 */
+    spec *= 0.10;
+    for (int k = 0; k < 3; ++k) out[k] = lin_to_srgb8(c, ts->base[k] * (amb + kd * diff) + spec);
+}
+
+static void prepare_triangle(const ctx *c, const view *v, uint32_t t, tri_shade *ts)
+{
+    const unsigned char *rgb = face_rgb(c, t);
+    ts->t = t;
+    ts->f = c->tri + 3 * (size_t)t;
+    ts->s0 = c->scr + 3 * (size_t)ts->f[0];
+    ts->s1 = c->scr + 3 * (size_t)ts->f[1];
+    ts->s2 = c->scr + 3 * (size_t)ts->f[2];
+    ts->area = (ts->s1[0] - ts->s0[0]) * (ts->s2[1] - ts->s0[1]) -
+               (ts->s1[1] - ts->s0[1]) * (ts->s2[0] - ts->s0[0]);
+    for (int k = 0; k < 3; ++k) ts->base[k] = c->lin_of_srgb[rgb[k]];
+    if (c->p->shading == MDC_SHADING_NONE) {
+        memcpy(ts->flat, rgb, 3);
+        return;
+    }
+    cross_of(c, t, ts->nw);
+    if (!normalize3(ts->nw)) {
+        ts->nw[0] = v->back[0];
+        ts->nw[1] = v->back[1];
+        ts->nw[2] = v->back[2];
+    } else if (ts->area > 0.0) { /* a back face: light its other side */
+        ts->nw[0] = -ts->nw[0];
+        ts->nw[1] = -ts->nw[1];
+        ts->nw[2] = -ts->nw[2];
+    }
+    if (c->p->shading == MDC_SHADING_FLAT || !c->vnormal) light_rgb(c, v, ts, ts->nw, ts->flat);
+}
+
 /* Colour of one covered sample. */
-static void shade_sample(const ctx *c, const view *v, uint32_t t, int x, int y,
+static void shade_sample(const ctx *c, const view *v, const tri_shade *ts, int x, int y,
                          unsigned char *out)
 {
     const mdc_render_params *p = c->p;
-    const uint32_t *f = c->tri + 3 * (size_t)t;
-    const double *s0 = c->scr + 3 * (size_t)f[0], *s1 = c->scr + 3 * (size_t)f[1],
-                 *s2 = c->scr + 3 * (size_t)f[2];
-    const unsigned char *rgb = face_rgb(c, t);
+    const double *s0 = ts->s0, *s1 = ts->s1, *s2 = ts->s2;
     double sx = x + 0.5, sy = y + 0.5;
-    double area = (s1[0] - s0[0]) * (s2[1] - s0[1]) - (s1[1] - s0[1]) * (s2[0] - s0[0]);
-    double sign = area > 0.0 ? -1.0 : 1.0; /* turn back faces toward the eye */
-    double nw[3], n[3], lit[3];
 
-    if (p->shading == MDC_SHADING_NONE) {
-        out[0] = rgb[0];
-        out[1] = rgb[1];
-        out[2] = rgb[2];
+    if (p->shading != MDC_SHADING_SMOOTH || !c->vnormal) {
+        memcpy(out, ts->flat, 3);
     } else {
-        double nd, diff, spec, amb = 0.22, kd = 0.78;
-        cross_of(c, t, nw);
-        if (!normalize3(nw)) nw[0] = nw[1] = 0.0, nw[2] = 1.0;
-        if (p->shading == MDC_SHADING_SMOOTH && c->vnormal) {
-            double wb = ((sx - s0[0]) * (s2[1] - s0[1]) - (sy - s0[1]) * (s2[0] - s0[0])) / area;
-            double wd = ((s1[0] - s0[0]) * (sy - s0[1]) - (s1[1] - s0[1]) * (sx - s0[0])) / area;
-            double w[3], ns[3] = {0, 0, 0}, sum;
-            w[0] = 1.0 - wb - wd;
-            w[1] = wb;
-            w[2] = wd;
-            if (v->persp) { /* perspective-correct: weight by 1 / distance */
-                w[0] /= key_dist(v, s0[2]);
-                w[1] /= key_dist(v, s1[2]);
-                w[2] /= key_dist(v, s2[2]);
-            }
-            sum = w[0] + w[1] + w[2];
-            for (int i = 0; i < 3; ++i)
-                for (int k = 0; k < 3; ++k) ns[k] += w[i] / sum * c->vnormal[3 * (size_t)f[i] + (size_t)k];
-            /* where neighbours disagree on orientation the vertex normal
-             * can point away from the face: keep the face's own */
-            if (normalize3(ns) && dot3(ns, nw) > 0.2) {
-                nw[0] = ns[0];
-                nw[1] = ns[1];
-                nw[2] = ns[2];
-            }
+        const uint32_t *f = ts->f;
+        double area = ts->area;
+        double wb = ((sx - s0[0]) * (s2[1] - s0[1]) - (sy - s0[1]) * (s2[0] - s0[0])) / area;
+        double wd = ((s1[0] - s0[0]) * (sy - s0[1]) - (s1[1] - s0[1]) * (sx - s0[0])) / area;
+        double w[3], ns[3] = {0, 0, 0}, sum;
+        w[0] = 1.0 - wb - wd;
+        w[1] = wb;
+        w[2] = wd;
+        if (v->persp) { /* perspective-correct: weight by 1 / distance */
+            w[0] /= key_dist(v, s0[2]);
+            w[1] /= key_dist(v, s1[2]);
+            w[2] /= key_dist(v, s2[2]);
         }
-        n[0] = sign * dot3(v->right, nw);
-        n[1] = sign * dot3(v->up, nw);
-        n[2] = sign * dot3(v->back, nw);
-        nd = dot3(n, c->light);
-        diff = 0.55 * (nd > 0.0 ? nd : 0.0) + 0.45 * (n[2] > 0.0 ? n[2] : 0.0);
-        nd = dot3(n, c->half);
-        spec = nd > 0.0 ? nd : 0.0;
-        spec *= spec;  /* ^2 */
-        spec *= spec;  /* ^4 */
-        spec *= spec;  /* ^8 */
-        spec *= spec;  /* ^16 */
-        spec *= spec;  /* ^32 */
-        spec *= 0.10;
-        for (int k = 0; k < 3; ++k) {
-            lit[k] = c->lin_of_srgb[rgb[k]] * (amb + kd * diff) + spec;
-            out[k] = lin_to_srgb8(c, lit[k]);
+        sum = w[0] + w[1] + w[2];
+        for (int i = 0; i < 3; ++i)
+            for (int k = 0; k < 3; ++k) ns[k] += w[i] / sum * c->vnormal[3 * (size_t)f[i] + (size_t)k];
+        if (area > 0.0) {
+            ns[0] = -ns[0];
+            ns[1] = -ns[1];
+            ns[2] = -ns[2];
         }
+        /* where neighbours disagree on orientation the vertex normal can
+         * point away from the face: keep the face's own */
+        if (normalize3(ns) && dot3(ns, ts->nw) > 0.2)
+            light_rgb(c, v, ts, ns, out);
+        else
+            light_rgb(c, v, ts, ts->nw, out);
     }
     out[3] = 255;
 
@@ -817,6 +875,8 @@ static void shade_band(ctx *c, const view *v)
         if (rs < 1) rs = 1;
         if (rb < 1) rb = 1;
     }
+    tri_shade ts;
+    ts.t = NONE_ID;
     for (int by = 0; by < c->bh; ++by)
         for (int bx = 0; bx < c->bw; ++bx) {
             size_t i = (size_t)by * (size_t)c->bw + (size_t)bx;
@@ -826,7 +886,8 @@ static void shade_band(ctx *c, const view *v)
                 memcpy(o, p->background, 4);
                 continue;
             }
-            shade_sample(c, v, t, c->bx0 + bx, c->by0 + by, o);
+            if (t != ts.t) prepare_triangle(c, v, t, &ts);
+            shade_sample(c, v, &ts, c->bx0 + bx, c->by0 + by, o);
             if (p->outlines && p->outline_rgba[3] && on_outline(c, v, bx, by, rs, rb, jump))
                 blend(o, p->outline_rgba, p->outline_rgba[3] / 255.0);
         }
@@ -1077,9 +1138,9 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
     for (int i = 0; i < 256; ++i) c->lin_of_srgb[i] = (float)srgb_decode(i / 255.0);
     for (int i = 0; i <= 4096; ++i)
         c->srgb_of_lin[i] = (unsigned char)(srgb_encode(i / 4096.0) * 255.0 + 0.5);
-    c->light[0] = -0.40;
-    c->light[1] = 0.50;
-    c->light[2] = 0.77;
+    c->light[0] = -0.45;
+    c->light[1] = 0.55;
+    c->light[2] = 0.70;
     (void)normalize3(c->light);
     c->half[0] = c->light[0];
     c->half[1] = c->light[1];

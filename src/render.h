@@ -1,5 +1,6 @@
 /* Internal interface of the software renderer: the label palette, shared
- * with the writers so that files and pictures colour labels alike. */
+ * with the writers so that files and pictures colour labels alike, and
+ * recolouring labels so that neighbours differ. */
 #ifndef MDC_RENDER_H
 #define MDC_RENDER_H
 
@@ -10,8 +11,9 @@
 void mdc__label_color(uint32_t label, unsigned char rgb[3]);
 
 /* Greedy colouring of the label adjacency graph: labels whose triangles
- * share an edge get different palette indices, smallest index first, labels
- * visited in increasing order. On success *out_labels (caller frees with
+ * share an edge get different palette indices. Labels are visited in
+ * increasing order, and each takes the least used index (the smallest on a
+ * tie) among those of at least 12 that no coloured neighbour has. On success *out_labels (caller frees with
  * mdc__free) has triangle_count entries, the palette index for each
  * triangle's label (MDC_MESH_NONE stays MDC_MESH_NONE). Triangles with an
  * index >= vertex_count must have been rejected by the caller. Returns 0 on

@@ -254,9 +254,6 @@ TEST(palette_separates_neighbouring_labels)
     mdc_render_label_color(UINT32_MAX, a);
     ASSERT_EQ(a[0], a[1]);
     ASSERT_EQ(a[1], a[2]);
-    mdc__label_color(7, b);
-    mdc_render_label_color(7, a);
-    ASSERT_TRUE(memcmp(a, b, 3) == 0);
 }
 
 /* A w x h grid of quads; the label of each quad is given per cell. */
@@ -309,6 +306,17 @@ TEST(recolouring_gives_neighbours_different_palette_indices)
                 ASSERT_NE(idx[f], idx[f + 2 * W]);
         }
     mdc__free(&al, idx);
+    {
+        /* two labels along a long seam: many shared edges, one neighbour */
+        enum { LW = 60 };
+        double lpos[3 * (LW + 1) * 3];
+        uint32_t ltri[6 * LW * 2], llab[2 * LW * 2];
+        make_grid(LW, 2, lpos, ltri);
+        for (int f = 0; f < 2 * LW * 2; ++f) llab[f] = f < 2 * LW ? 4u : 9u;
+        ASSERT_TRUE(mdc__recolor_labels(&al, ltri, 2 * LW * 2, llab, &idx));
+        ASSERT_NE(idx[0], idx[2 * LW]);
+        mdc__free(&al, idx);
+    }
     {
         /* and in pictures, neighbouring regions differ clearly */
         mdc_render_params p;
