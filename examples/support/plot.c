@@ -22,6 +22,13 @@
 #define PAD_T 26.0 /* panel title */
 #define PAD_B 36.0 /* t tick labels and axis label */
 
+#if defined(__GNUC__)
+#define MDX_PRINTF_(f, a) __attribute__((format(printf, f, a)))
+#else
+#define MDX_PRINTF_(f, a)
+#endif
+
+static void set_err(char *err, size_t n, const char *fmt, ...) MDX_PRINTF_(3, 4);
 static void set_err(char *err, size_t n, const char *fmt, ...)
 {
     va_list ap;
