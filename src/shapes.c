@@ -10,7 +10,6 @@
 #include "shapes.h"
 
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
 
 MDC__SHAPES_NO_CONTRACT
@@ -135,6 +134,8 @@ static const entry registry[] = {
     {"genus2", 3, 2, 1, names_genus2, "spectacles: two rings joined by a bridge"},
 };
 #define REGISTRY_COUNT (sizeof registry / sizeof registry[0])
+/* Every jack, whatever its arm count, is this entry's shape. */
+#define JACK (&registry[7])
 
 size_t mdc_shape_count(void) { return REGISTRY_COUNT; }
 
@@ -180,14 +181,14 @@ static const entry *lookup(const char *name, uint32_t *arms_from_name)
     if (strncmp(name, "jack", 4) == 0) {
         const char *d = name + 4;
         uint32_t k = 0;
-        if (*d == '\0') return &registry[7];
+        if (*d == '\0') return JACK;
         if (*d == '0') return NULL;
         for (; *d; ++d) {
             if (*d < '0' || *d > '9' || k > 1000) return NULL;
             k = 10 * k + (uint32_t)(*d - '0');
         }
         *arms_from_name = k;
-        return &registry[7];
+        return JACK;
     }
     for (size_t i = 0; i < REGISTRY_COUNT; ++i)
         if (strcmp(registry[i].name, name) == 0) return &registry[i];
@@ -217,13 +218,14 @@ static int implicit_shape(const mdc__alloc *al, const mdc__scene *sc, double tar
      * faces wanted: a coarser lattice leaves less for remeshing to undo */
     if (LATTICE * L < h0 && !mdc__shape_marching_tets(al, sc, LATTICE * L, &lat)) goto done;
     for (int round = 0; round < 3; ++round) {
-        double err;
+        double err, got;
         /* a correction starts from the best mesh so far, which is already
          * near the density wanted: cheaper than the lattice again */
         if (!tmesh_copy(al, round ? &best : &lat, &work) ||
             !mdc__shape_remesh(al, sc, &work, L, REMESH_ROUNDS))
             goto done;
-        err = fabs((double)work.nf / base - 1.0);
+        got = (double)work.nf;
+        err = fabs(got / base - 1.0);
         if (err < best_err) {
             mdc__tmesh t = best;
             best = work;
@@ -232,7 +234,7 @@ static int implicit_shape(const mdc__alloc *al, const mdc__scene *sc, double tar
         }
         if (err <= 0.04 || L >= sc->max_edge) break;
         /* faces go as 1 / L^2 */
-        L *= sqrt((double)best.nf / base);
+        L *= sqrt(got / base);
         if (L > sc->max_edge) L = sc->max_edge;
     }
     for (int i = 0; i < levels; ++i)
@@ -366,8 +368,8 @@ mdc_status mdc_shape_generate(const char *name, const mdc_shape_params *params, 
     if (!(p.jitter >= 0.0 && p.jitter <= MAX_JITTER))
         return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT, "jitter %g is outside [0, %g]",
                                 p.jitter, MAX_JITTER);
-    arms = e == &registry[7] ? 6 : 0;
-    if (e == &registry[7]) {
+    arms = e == JACK ? 6 : 0;
+    if (e == JACK) {
         if (arms_name && p.arms && arms_name != p.arms)
             return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT,
                                     "shape \"%.40s\" has %u arms but params.arms is %u", name,

@@ -424,7 +424,8 @@ int mdc__shape_remesh(const mdc__alloc *al, const mdc__scene *sc, mdc__tmesh *m,
             }
         smooth(&r, 0.5);
     }
-    /* compact, in index order */
+    /* compact: survivors keep their order, so the result depends on the
+     * input alone */
     {
         uint32_t *map = r.mark;
         size_t nv = 0, nf = 0;
