@@ -57,6 +57,12 @@ endif()
 set(MDC_SOURCES
   src/common.c
   src/mesh.c
+  src/io.c
+  src/io_obj.c
+  src/io_off.c
+  src/io_ply.c
+  src/io_stl.c
+  src/io_seg.c
   src/shapes.c
   src/shapes_rev.c
   src/shapes_field.c

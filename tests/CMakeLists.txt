@@ -32,6 +32,9 @@ endfunction()
 # ---- foundation (mesh model, API) ----
 mdc_add_test(mesh)
 
+# ---- files in and out ----
+mdc_add_test(io)
+
 # ---- synthetic shapes ----
 mdc_add_test(shapes)
 
