@@ -11,12 +11,11 @@
  *  - B. T. Phong, "Illumination for Computer Generated Pictures", CACM 18(6),
  *    1975; J. F. Blinn, "Models of Light Reflection for Computer Synthesized
  *    Pictures", SIGGRAPH 1977.
- *  - B. Ottosson, "A perceptual color space for image processing" (OKLab),
- *    2020, for a palette of evenly distinct colours.
  *  - IEC 61966-2-1 (sRGB transfer function), so that shading happens in
  *    linear light.
  */
 #include "render.h"
+#include "io.h" /* mdc__label_color: the palette the writers use too */
 
 #include <float.h>
 #include <math.h>
@@ -45,54 +44,6 @@ static double srgb_decode(double c)
 {
     if (c <= 0.04045) return c / 12.92;
     return pow((c + 0.055) / 1.055, 2.4);
-}
-
-/* OKLab to linear sRGB; returns 1 when the colour is inside the gamut. */
-static int oklab_to_linear(double L, double a, double b, double rgb[3])
-{
-    double l = L + 0.3963377774 * a + 0.2158037573 * b;
-    double m = L - 0.1055613458 * a - 0.0638541728 * b;
-    double s = L - 0.0894841775 * a - 1.2914855480 * b;
-    l = l * l * l;
-    m = m * m * m;
-    s = s * s * s;
-    rgb[0] = 4.0767416621 * l - 3.3077115913 * m + 0.2309699292 * s;
-    rgb[1] = -1.2684380046 * l + 2.6097574011 * m - 0.3413193965 * s;
-    rgb[2] = -0.0041960863 * l - 0.7034186147 * m + 1.7076147010 * s;
-    for (int k = 0; k < 3; ++k)
-        if (rgb[k] < -1e-9 || rgb[k] > 1.0 + 1e-9) return 0;
-    return 1;
-}
-
-void mdc__label_color(uint32_t label, unsigned char rgb[3])
-{
-    /* Golden-angle hue steps put any two consecutive labels about 138
-     * degrees apart and keep the first dozen hues spread out; three
-     * lightness levels separate the hues that do come close. Chroma is
-     * lowered only as far as the sRGB gamut needs, so that every colour is
-     * as vivid as its hue allows at that lightness. */
-    static const double lightness[3] = {0.74, 0.60, 0.82};
-    double hue, L, c_lo = 0.0, c_hi = 0.16, lin[3];
-    if (label == UINT32_MAX) {
-        rgb[0] = rgb[1] = rgb[2] = 160;
-        return;
-    }
-    hue = fmod(0.5 + (double)label * 2.39996322972865332, 6.283185307179586);
-    L = lightness[label % 3];
-    if (!oklab_to_linear(L, c_hi * cos(hue), c_hi * sin(hue), lin)) {
-        for (int it = 0; it < 24; ++it) {
-            double c = 0.5 * (c_lo + c_hi);
-            if (oklab_to_linear(L, c * cos(hue), c * sin(hue), lin))
-                c_lo = c;
-            else
-                c_hi = c;
-        }
-        (void)oklab_to_linear(L, c_lo * cos(hue), c_lo * sin(hue), lin);
-    }
-    for (int k = 0; k < 3; ++k) {
-        double v = srgb_encode(lin[k] < 0.0 ? 0.0 : lin[k] > 1.0 ? 1.0 : lin[k]);
-        rgb[k] = (unsigned char)(v * 255.0 + 0.5);
-    }
 }
 
 void mdc_render_label_color(uint32_t label, unsigned char rgb[3])

@@ -1,14 +1,10 @@
-/* Internal interface of the software renderer: the label palette, shared
- * with the writers so that files and pictures colour labels alike, and
- * recolouring labels so that neighbours differ. */
+/* Internal interface of the software renderer: recolouring labels so that
+ * neighbours differ. The label palette itself, mdc__label_color, lives with
+ * the writers (io.h) so that files and pictures colour labels alike. */
 #ifndef MDC_RENDER_H
 #define MDC_RENDER_H
 
 #include "internal.h"
-
-/* The palette: sRGB colour of `label` (see mdc_render_label_color).
- * MDC_MESH_NONE gets a neutral grey. */
-void mdc__label_color(uint32_t label, unsigned char rgb[3]);
 
 /* Greedy colouring of the label adjacency graph: labels whose triangles
  * share an edge get different palette indices. Labels are visited in
