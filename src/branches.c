@@ -86,6 +86,7 @@ void mdc__branches_free(const mdc__alloc *al, mdc__branches *br)
     mdc__free(al, br->end);
     mdc__free(al, br->part);
     mdc__free(al, br->round);
+    mdc__free(al, br->twin);
     mdc__free(al, br->weight);
     mdc__free(al, br->length);
     mdc__free(al, br->edge_off);
@@ -129,18 +130,21 @@ mdc_status mdc__branches_build(const mdc__alloc *al, const mdc__skel *s, const u
     b.chcap = 2 * ntree + 1;
     b.ch = (chain *)mdc__malloc_array(al, b.chcap, sizeof(chain));
     b.cparent = (uint32_t *)mdc__malloc_array(al, b.chcap, sizeof(uint32_t));
-    r.leaf = (uint32_t *)mdc__malloc_array(al, ntree + 1, sizeof(uint32_t));
-    r.end = (uint32_t *)mdc__malloc_array(al, ntree + 1, sizeof(uint32_t));
-    r.part = (uint32_t *)mdc__malloc_array(al, ntree + 1, sizeof(uint32_t));
-    r.round = (uint32_t *)mdc__malloc_array(al, ntree + 1, sizeof(uint32_t));
-    r.weight = (double *)mdc__malloc_array(al, ntree + 1, sizeof(double));
-    r.length = (double *)mdc__malloc_array(al, ntree + 1, sizeof(double));
-    r.edge_off = (uint32_t *)mdc__malloc_array(al, ntree + 2, sizeof(uint32_t));
-    r.edges = (uint32_t *)mdc__malloc_array(al, ntree + 1, sizeof(uint32_t));
-    r.vert_off = (uint32_t *)mdc__malloc_array(al, ntree + 2, sizeof(uint32_t));
-    r.verts = (uint32_t *)mdc__malloc_array(al, 2 * ntree + 1, sizeof(uint32_t));
+    r.leaf = (uint32_t *)mdc__malloc_array(al, 2 * ntree + 1, sizeof(uint32_t));
+    r.end = (uint32_t *)mdc__malloc_array(al, 2 * ntree + 1, sizeof(uint32_t));
+    r.part = (uint32_t *)mdc__malloc_array(al, 2 * ntree + 1, sizeof(uint32_t));
+    /* a leaf-to-leaf chain is listed twice (once per leaf), so there are
+     * at most one branch per edge plus one per tree */
+    r.round = (uint32_t *)mdc__malloc_array(al, 2 * ntree + 1, sizeof(uint32_t));
+    r.twin = (uint32_t *)mdc__malloc_array(al, 2 * ntree + 1, sizeof(uint32_t));
+    r.weight = (double *)mdc__malloc_array(al, 2 * ntree + 1, sizeof(double));
+    r.length = (double *)mdc__malloc_array(al, 2 * ntree + 1, sizeof(double));
+    r.edge_off = (uint32_t *)mdc__malloc_array(al, 2 * ntree + 2, sizeof(uint32_t));
+    r.edges = (uint32_t *)mdc__malloc_array(al, 2 * ntree + 1, sizeof(uint32_t));
+    r.vert_off = (uint32_t *)mdc__malloc_array(al, 2 * ntree + 2, sizeof(uint32_t));
+    r.verts = (uint32_t *)mdc__malloc_array(al, 4 * ntree + 1, sizeof(uint32_t));
     if (!b.head || !b.deg || !b.next || !b.prev || !b.echain || !seen || !b.ch || !b.cparent ||
-        !r.leaf || !r.end || !r.part || !r.round || !r.weight || !r.length || !r.edge_off ||
+        !r.leaf || !r.end || !r.part || !r.round || !r.twin || !r.weight || !r.length || !r.edge_off ||
         !r.edges || !r.vert_off || !r.verts)
         goto done;
     if (!mdc__heap_init(al, &b.heap, b.chcap)) goto done;
@@ -208,6 +212,7 @@ mdc_status mdc__branches_build(const mdc__alloc *al, const mdc__skel *s, const u
         r.round[nb] = cc->round;
         r.weight[nb] = cc->w;
         r.verts[r.vert_off[nb]] = start;
+        r.twin[nb] = NONE;
         {
             size_t nvtx = r.vert_off[nb] + 1;
             for (;;) {
@@ -228,8 +233,29 @@ mdc_status mdc__branches_build(const mdc__alloc *al, const mdc__skel *s, const u
         }
         r.end[nb] = cur;
         r.length[nb] = len;
+        r.twin[nb] = NONE;
         r.edge_off[nb + 1] = (uint32_t)ne_out;
         ++nb;
+        if (b.deg[cur] == 0) {
+            /* The last chain of its tree ran from leaf to leaf. A sweep
+             * from one leaf stops where it enters a larger part, so the
+             * chain is also swept from its other leaf: every leaf starts
+             * one sweep, as the paper's "as many branches as leaves". */
+            uint32_t k = (uint32_t)(nb - 1), eb = r.edge_off[k], ee = r.edge_off[k + 1];
+            uint32_t vb = r.vert_off[k], vend = r.vert_off[k + 1], nvtx = vend;
+            r.leaf[nb] = cur;
+            r.end[nb] = start;
+            r.part[nb] = r.part[k];
+            r.round[nb] = r.round[k];
+            r.weight[nb] = r.weight[k];
+            r.length[nb] = r.length[k];
+            r.twin[nb] = k;
+            for (uint32_t i = ee; i-- > eb;) r.edges[ne_out++] = r.edges[i];
+            for (uint32_t i = vend; i-- > vb;) r.verts[nvtx++] = r.verts[i];
+            r.edge_off[nb + 1] = (uint32_t)ne_out;
+            r.vert_off[nb + 1] = nvtx;
+            ++nb;
+        }
 
         /* the junction lost a chain: join the two left, or make a leaf */
         if (b.deg[cur] == 2) {

@@ -285,6 +285,7 @@ mdc_status mdc_decomp_get_branch(const mdc_decomp *d, size_t b, mdc_branch_info 
     full.edge_count = d->br.edge_off[b + 1] - d->br.edge_off[b];
     full.part = d->br.part[b];
     full.round = d->br.round[b];
+    full.twin = d->br.twin[b];
     full.weight = d->br.weight[b] / (d->frame.scale * d->frame.scale);
     full.length = d->br.length[b] / d->frame.scale;
     memcpy(info, &full, n);

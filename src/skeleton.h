@@ -13,6 +13,9 @@ mdc_status mdc__skeletal_tree(const mdc__alloc *al, const mdc__skel *skel, uint8
 typedef struct mdc__branches {
     size_t nb;
     uint32_t *leaf, *end, *part, *round; /* nb each */
+    uint32_t *twin;                      /* nb: for the second sweep of a
+                                            leaf-to-leaf chain, the branch it
+                                            reverses; NONE otherwise */
     double *weight, *length;             /* nb each */
     uint32_t *edge_off, *edges;          /* CSR: skeleton edges from the leaf */
     uint32_t *vert_off, *verts;          /* CSR: skeleton vertices from the leaf */

@@ -134,58 +134,42 @@ static double interp(const double *xs, const double *ys, size_t n, double x)
     return ys[lo] + (ys[hi] - ys[lo]) * (x - xs[lo]) / (xs[hi] - xs[lo]);
 }
 
-/* Local radius of the cross-section: what a circle of that measure has. */
-static double local_radius(const mdc__crit_params *cp, double f, uint32_t h)
-{
-    double k = h > 1 ? (double)h : 1.0;
-    if (cp->measure == MDC_MEASURE_AREA) return sqrt((f > 0 ? f : 0) / (PI * k));
-    return (f > 0 ? f : 0) / (2.0 * PI * k);
-}
+typedef struct trans {
+    uint32_t cut;
+    int sign;
+} trans;
 
-size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const double *f,
-                            const uint32_t *h, const double *gap, size_t n, double *fs,
-                            uint32_t *cuts, uint32_t *kinds, double *scratch)
+/* The significant steep transitions of one profile g (the log of a length:
+ * log P, or log sqrt(A)) whose local radius is rho. Writes them to out in
+ * order of their cut; returns how many. */
+static size_t transitions(const double *t, const double *g, const double *rho, size_t n,
+                          double ljump, double *slope, trans *out)
 {
-    /* scratch: 4 * n doubles */
-    double *lg = scratch, *slope = scratch + n, *rho = scratch + 2 * n, *win = scratch + 3 * n;
-    size_t ncut = 0;
-    double fmax = 0.0, floor_f;
     const double steep = 0.5; /* relative change of radius per radius travelled */
-    const double ljump = log(1.0 + cp->jump);
-    size_t cap_end = 0, end_cap = n;
+    /* where a transition starts: the size within 15% of the thin side's
+     * level (well above the noise of a flat profile, well below any jump) */
+    const double knee = log(1.15);
+    size_t cap_end = 0, end_cap = n, nt = 0;
 
-    if (n < 3) {
-        if (n) memcpy(fs, f, n * sizeof(double));
-        return 0;
-    }
-    smooth(cp, f, n, fs, win);
-    for (size_t i = 0; i < n; ++i)
-        if (fs[i] > fmax) fmax = fs[i];
-    if (!(fmax > 0.0)) return 0;
-    /* values below the noise floor carry no shape: clamp before the log */
-    floor_f = fmax * (cp->noise > 1e-6 ? cp->noise : 1e-6);
-    for (size_t i = 0; i < n; ++i) {
-        lg[i] = log(fs[i] > floor_f ? fs[i] : floor_f);
-        rho[i] = local_radius(cp, fs[i] > floor_f ? fs[i] : floor_f, h[i]);
-    }
-    /* slope of log F per local radius, over a window of one radius */
+    /* slope of the log size per local radius, over a window of one radius */
     for (size_t i = 0; i < n; ++i) {
         double hw = 0.5 * rho[i];
-        double a = interp(t, lg, n, t[i] - hw), b = interp(t, lg, n, t[i] + hw);
+        double a = interp(t, g, n, t[i] - hw), b = interp(t, g, n, t[i] + hw);
         double span = (t[i] + hw < t[n - 1] ? t[i] + hw : t[n - 1]) - (t[i] - hw > t[0] ? t[i] - hw : t[0]);
         slope[i] = span > 0 ? (b - a) / span * rho[i] : 0.0;
     }
-    /* The cap: near the start F grows from a point to the first cross-
-     * section of the part, and nothing there is a critical point. The
+    /* The cap: near the start the section grows from a point to the first
+     * cross-section of the part, and nothing there is a critical point. The
      * profile means something once the plane has travelled one local
-     * radius, which for a round end is where it reaches full width. */
+     * radius, which for a round end is where it reaches full width. The
+     * far end closes the same way. */
     while (cap_end < n && t[cap_end] - t[0] < rho[cap_end]) ++cap_end;
     while (end_cap > cap_end && t[n - 1] - t[end_cap - 1] < rho[end_cap - 1]) --end_cap;
 
     for (size_t i = cap_end; i < n;) {
         size_t j, a, b, steepest, cut;
         int sign;
-        double base, far, mag;
+        double base, far, mag, lim;
         if (fabs(slope[i]) < steep) {
             ++i;
             continue;
@@ -199,56 +183,149 @@ size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const d
             if (slope[j] * sign > slope[steepest] * sign) steepest = j;
         }
         /* the level on the thin side (before a rise, after a fall) and the
-         * level one local radius into the thick side */
+         * level one local radius into the thick side; the cut goes at the
+         * knee, walking from the steepest point to where the size is back
+         * near the thin side's level */
         if (sign > 0) {
-            double r = rho[i];
+            int growing = 1;
+            /* a rise that has gone on since the start is a tapering end (a
+             * cone, a wing tip) still growing out of its tip, not a cut */
+            for (size_t k = cap_end; k < i && growing; ++k)
+                if (slope[k] < 0.25 * steep) growing = 0;
+            if (growing) {
+                i = j + 1;
+                continue;
+            }
             a = i;
-            while (a > cap_end && t[a] > t[i] - r) --a;
-            base = lg[a];
+            while (a > cap_end && t[a] > t[i] - rho[i]) --a;
+            base = g[a];
             for (size_t k = a; k <= i; ++k)
-                if (lg[k] < base) base = lg[k];
+                if (g[k] < base) base = g[k];
             b = j;
-            far = lg[j];
+            far = g[j];
             while (b + 1 < n && t[b + 1] <= t[j] + rho[j]) {
                 ++b;
-                if (lg[b] > far) far = lg[b];
+                if (g[b] > far) far = g[b];
             }
             mag = far - base;
-            /* the knee: walking back from the steepest point to where F is
-             * back near the thin side's level */
+            lim = base + (0.25 * mag < knee ? 0.25 * mag : knee);
             cut = steepest;
-            while (cut > a && lg[cut] > base + 0.25 * mag) --cut;
+            while (cut > a && g[cut] > lim) --cut;
         } else {
-            double r = rho[j];
             b = j;
-            while (b + 1 < n && t[b + 1] < t[j] + r) ++b;
-            base = lg[b];
+            while (b + 1 < n && t[b + 1] < t[j] + rho[j]) ++b;
+            base = g[b];
             for (size_t k = j; k <= b; ++k)
-                if (lg[k] < base) base = lg[k];
+                if (g[k] < base) base = g[k];
             a = i;
-            far = lg[i];
+            far = g[i];
             while (a > cap_end && t[a - 1] >= t[i] - rho[i]) {
                 --a;
-                if (lg[a] > far) far = lg[a];
+                if (g[a] > far) far = g[a];
             }
             mag = far - base;
+            lim = base + (0.25 * mag < knee ? 0.25 * mag : knee);
             cut = steepest;
-            while (cut < b && lg[cut] > base + 0.25 * mag) ++cut;
+            while (cut < b && g[cut] > lim) ++cut;
         }
         /* a fall near the end is the far end's cap closing, not a cut */
-        if (mag >= ljump && cut >= cap_end && (sign > 0 || cut < end_cap)) {
-            if (ncut == 0 || cut > cuts[ncut - 1]) {
-                cuts[ncut] = (uint32_t)cut;
-                kinds[ncut] = 1;
-                ++ncut;
-            }
-            if (sign > 0) {
-                /* entering a larger part: what follows is for the branches
-                 * that continue through it */
-                return ncut;
-            }
+        if (mag >= ljump && cut >= cap_end && (sign > 0 || cut < end_cap) &&
+            (nt == 0 || cut > out[nt - 1].cut)) {
+            out[nt].cut = (uint32_t)cut;
+            out[nt].sign = sign;
+            ++nt;
         }
         i = j + 1;
+    }
+    return nt;
+}
+
+/* Prepares the log size and local radius of a smoothed measure. */
+static void log_profile(const double *fs, const uint32_t *h, size_t n, int is_area, double noise,
+                        double *g, double *rho)
+{
+    double fmax = 0.0, floor_f;
+    for (size_t i = 0; i < n; ++i)
+        if (fs[i] > fmax) fmax = fs[i];
+    /* values below the noise floor carry no shape: clamp before the log */
+    floor_f = (fmax > 0 ? fmax : 1.0) * (noise > 1e-6 ? noise : 1e-6);
+    for (size_t i = 0; i < n; ++i) {
+        double f = fs[i] > floor_f ? fs[i] : floor_f, k = h[i] > 1 ? (double)h[i] : 1.0;
+        if (is_area) {
+            g[i] = 0.5 * log(f);
+            rho[i] = sqrt(f / (PI * k));
+        } else {
+            g[i] = log(f);
+            rho[i] = f / (2.0 * PI * k);
+        }
+    }
+}
+
+size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const double *f,
+                            const double *f2, const uint32_t *h, const double *gap, size_t n,
+                            double *fs, uint32_t *cuts, uint32_t *kinds, double *scratch)
+{
+    /* scratch: 8 n doubles and 2 n transitions (4 doubles' worth) */
+    double *g1 = scratch, *r1 = scratch + n, *g2 = scratch + 2 * n, *r2 = scratch + 3 * n;
+    double *fs2 = scratch + 4 * n, *slope = scratch + 5 * n, *win = scratch + 6 * n;
+    trans *tr = (trans *)(scratch + 8 * n);
+    const double ljump = log(1.0 + cp->jump);
+    const int area1 = cp->measure == MDC_MEASURE_AREA;
+    size_t n1, n2, ncut = 0;
+    int last_sign = 0;
+
+    if (n < 3) {
+        if (n) memcpy(fs, f, n * sizeof(double));
+        return 0;
+    }
+    smooth(cp, f, n, fs, win);
+    log_profile(fs, h, n, area1, cp->noise, g1, r1);
+    n1 = transitions(t, g1, r1, n, ljump, slope, tr);
+    n2 = 0;
+    if (f2) {
+        /* The other measure sees what this one misses: along a wing the
+         * perimeter hardly changes at the root while the area jumps, and a
+         * flat part can change its area without its perimeter. */
+        smooth(cp, f2, n, fs2, win);
+        log_profile(fs2, h, n, !area1, cp->noise, g2, r2);
+        n2 = transitions(t, g2, r2, n, ljump, slope, tr + n1);
+    }
+    {
+        /* merge the two lists by cut; of two cuts within one radius keep
+         * the earlier */
+        size_t i = 0, j = n1, end2 = n1 + n2;
+        trans *all = tr + end2; /* room: n */
+        size_t na = 0;
+        while (i < n1 || j < end2) {
+            trans x;
+            if (j >= end2 || (i < n1 && tr[i].cut <= tr[j].cut)) x = tr[i++];
+            else x = tr[j++];
+            if (na > 0 && t[x.cut] - t[all[na - 1].cut] < r1[all[na - 1].cut] && x.sign == all[na - 1].sign)
+                continue;
+            all[na++] = x;
+        }
+        for (size_t k = 0; k < na; ++k) {
+            const trans x = all[k];
+            if (x.sign > 0 && ncut > 0 && last_sign < 0 &&
+                t[x.cut] - t[cuts[ncut - 1]] < 2.0 * r1[cuts[ncut - 1]]) {
+                /* a fall and a rise within two radii: one neck, cut at its
+                 * narrowest */
+                size_t lo = cuts[ncut - 1], best = lo;
+                for (size_t q = lo; q <= x.cut; ++q)
+                    if (fs[q] < fs[best]) best = q;
+                cuts[ncut - 1] = (uint32_t)best;
+                return ncut;
+            }
+            if (ncut == 0 || x.cut > cuts[ncut - 1]) {
+                cuts[ncut] = x.cut;
+                kinds[ncut] = 1;
+                ++ncut;
+                last_sign = x.sign;
+            }
+            /* entering a larger part: what follows is for the branches
+             * that continue through it */
+            if (x.sign > 0) return ncut;
+        }
     }
     (void)gap;
     return ncut;
@@ -282,7 +359,7 @@ typedef struct sstate {
     double visited_area;  /* surface the current sweep has reached */
     double median_edge;
     /* samples of the current branch */
-    double *st, *sf, *sg, *sp, *sn, *sfs;
+    double *st, *sf, *sf2, *sg, *sp, *sn, *sfs;
     uint32_t *sh;
     size_t ns, cs;
     /* components */
@@ -307,8 +384,8 @@ static int grow(const mdc__alloc *al, void **p, size_t *cap, size_t need, size_t
     return 1;
 }
 
-static int push_sample(sstate *s, double t, double f, uint32_t h, double gap, const double *pt,
-                       const double *nn)
+static int push_sample(sstate *s, double t, double f, double f2, uint32_t h, double gap,
+                       const double *pt, const double *nn)
 {
     if (s->ns == s->cs) {
         size_t c = s->cs, need = s->ns + 1;
@@ -317,6 +394,8 @@ static int push_sample(sstate *s, double t, double f, uint32_t h, double gap, co
         if (!grow(s->al, (void **)&s->st, &cc, need, sizeof(double))) return 0;
         cc = c;
         if (!grow(s->al, (void **)&s->sf, &cc, need, sizeof(double))) return 0;
+        cc = c;
+        if (!grow(s->al, (void **)&s->sf2, &cc, need, sizeof(double))) return 0;
         cc = c;
         if (!grow(s->al, (void **)&s->sg, &cc, need, sizeof(double))) return 0;
         cc = c;
@@ -331,6 +410,7 @@ static int push_sample(sstate *s, double t, double f, uint32_t h, double gap, co
     }
     s->st[s->ns] = t;
     s->sf[s->ns] = f;
+    s->sf2[s->ns] = f2;
     s->sh[s->ns] = h;
     s->sg[s->ns] = gap;
     memcpy(s->sp + 3 * s->ns, pt, 3 * sizeof(double));
@@ -390,7 +470,8 @@ static int reach_neighbours(sstate *s, uint32_t t0, const double *p, const doubl
 }
 
 typedef struct section {
-    double f;           /* perimeter or area */
+    double f;           /* the chosen measure: perimeter or area */
+    double f2;          /* the other one */
     uint32_t h;         /* significant loops */
     double gap;         /* fraction of the outline missing (open loops) */
     double centroid[3];
@@ -489,7 +570,7 @@ static int cross_section(sstate *s, const double *p, const double *n, mdc_sweep_
                          uint32_t sample, section *out)
 {
     const mdc_mesh *m = s->m;
-    double total = 0.0, gaps = 0.0, cw = 0.0, outline = 0.0;
+    double total = 0.0, total2 = 0.0, gaps = 0.0, cw = 0.0, outline = 0.0;
     double lens[64];
     size_t nloops = 0, nstart = s->front.n;
     memset(out, 0, sizeof *out);
@@ -563,8 +644,10 @@ static int cross_section(sstate *s, const double *p, const double *n, mdc_sweep_
         if (closed)
             for (int c = 0; c < 3; ++c) out->ns[c] += nsum[c];
         {
-            double meas = measure == MDC_MEASURE_AREA ? 0.5 * fabs(dot3(area2, n)) : len;
+            double area = 0.5 * fabs(dot3(area2, n));
+            double meas = measure == MDC_MEASURE_AREA ? area : len;
             total += meas;
+            total2 += measure == MDC_MEASURE_AREA ? len : area;
             if (nloops < 64) lens[nloops] = meas;
         }
         outline += len;
@@ -573,6 +656,7 @@ static int cross_section(sstate *s, const double *p, const double *n, mdc_sweep_
         ++nloops;
     }
     out->f = total;
+    out->f2 = total2;
     for (size_t i = 0; i < nloops && i < 64; ++i)
         if (lens[i] >= 0.05 * total) out->h++;
     if (nloops > 64) out->h += (uint32_t)(nloops - 64);
@@ -733,7 +817,7 @@ static int sweep_branch(sstate *s, uint32_t b)
     s->visited_area = s->area[seedt];
     if (!vec_push(s->al, &s->front, seedt) || !vec_push(s->al, &s->visited, seedt)) return 0;
     budget = 4.0 * br->weight[b] + 1e-300;
-    if (!push_sample(s, 0.0, 0.0, 0, 0.0, p, n)) return 0;
+    if (!push_sample(s, 0.0, 0.0, 0.0, 0, 0.0, p, n)) return 0;
 
     while (s->front.n > 0 && nsteps++ < max_steps) {
         double delta = DBL_MAX;
@@ -777,7 +861,7 @@ static int sweep_branch(sstate *s, uint32_t b)
         /* 3. the cross-section */
         s->nfront.n = 0;
         if (!cross_section(s, p, n, pp->measure, sample, &sec)) return 0;
-        if (!push_sample(s, t, sec.f, sec.h, sec.gap, sec.centroid, n)) return 0;
+        if (!push_sample(s, t, sec.f, sec.f2, sec.h, sec.gap, sec.centroid, n)) return 0;
 
         /* 4. orientation: towards the natural axis of the volume, bounded */
         if (sec.ns[0] != 0.0 || sec.ns[1] != 0.0 || sec.ns[2] != 0.0) {
@@ -820,7 +904,8 @@ static int extract(sstate *s, uint32_t b, double *scratch_d, uint32_t *cuts, uin
     cp.smoothing_width = d->params.smoothing_width;
     cp.jump = d->params.critical_jump;
     cp.noise = d->params.noise_threshold;
-    nc = mdc__critical_points(&cp, s->st, s->sf, s->sh, s->sg, s->ns, s->sfs, cuts, kinds, scratch_d);
+    nc = mdc__critical_points(&cp, s->st, s->sf, s->sf2, s->sh, s->sg, s->ns, s->sfs, cuts, kinds,
+                              scratch_d);
     for (size_t j = 0; j < nc; ++j) {
         uint32_t c = cuts[j], id = (uint32_t)s->ncomp;
         size_t count = 0;
@@ -852,9 +937,11 @@ static int save_samples(sstate *s, const uint32_t *crit)
         if (d->params.measure == MDC_MEASURE_AREA) {
             smp.f = s->sf[i] / (d->frame.scale * d->frame.scale);
             smp.f_smooth = s->sfs[i] / (d->frame.scale * d->frame.scale);
+            smp.f_other = s->sf2[i] / d->frame.scale;
         } else {
             smp.f = s->sf[i] / d->frame.scale;
             smp.f_smooth = s->sfs[i] / d->frame.scale;
+            smp.f_other = s->sf2[i] / (d->frame.scale * d->frame.scale);
         }
         smp.h = s->sh[i];
         smp.critical = crit[i];
@@ -871,7 +958,8 @@ static void sstate_free(sstate *s)
     const mdc__alloc *al = s->al;
     void *a[] = {s->stamp, s->front_at, s->state, s->valid, s->area, s->secstamp,
                  s->segs, s->front.v, s->nfront.v, s->stack.v, s->visited.v, s->st,
-                 s->sf, s->sg, s->sp, s->sn, s->sfs, s->sh, s->comp_branch, s->comp_t0, s->comp_t1};
+                 s->sf, s->sf2, s->sg, s->sp, s->sn, s->sfs, s->sh, s->comp_branch, s->comp_t0,
+                 s->comp_t1};
     for (size_t i = 0; i < sizeof a / sizeof a[0]; ++i) mdc__free(al, a[i]);
     mdc__buf_free(al, &s->all);
 }
@@ -920,7 +1008,7 @@ mdc_status mdc__sweep_all(mdc_decomp *d, const mdc__progress *prog, mdc_diag *di
         if (s.ns > 0) {
             if (s.ns * 2 > cscratch) {
                 size_t nc = s.ns * 2;
-                double *a = (double *)mdc__realloc_array(al, scratch_d, nc, 4 * sizeof(double));
+                double *a = (double *)mdc__realloc_array(al, scratch_d, nc, 6 * sizeof(double));
                 uint32_t *c1, *c2;
                 if (!a) goto done;
                 scratch_d = a;

@@ -16,13 +16,15 @@ mdc_status mdc__sweep_all(mdc_decomp *d, const mdc__progress *prog, mdc_diag *di
 mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_diag *diag);
 
 /* The critical-point analysis of one profile, on its own so that tests can
- * feed it synthetic profiles. t, f and h have n samples (t increasing);
- * gap is the fraction of the cross-section's outline that crosses already
- * assigned surface (may be NULL). Writes the smoothed profile to f_smooth
- * (n entries) and the cut sample indices, increasing, to cuts (at most n);
+ * feed it synthetic profiles. t, f, f2 and h have n samples (t
+ * increasing): f is the chosen measure of the cross-section, f2 the other
+ * one (area when f is the perimeter and the reverse; may be NULL); gap is
+ * the fraction of the cross-section's outline that crosses already
+ * assigned surface (may be NULL). Writes the smoothed f to f_smooth (n
+ * entries) and the cut sample indices, increasing, to cuts (at most n);
  * kinds[i] receives 1 (geometry) or 2 (topology) for each cut. Returns the
- * number of cuts. `stopped` receives nonzero when the profile enters a much
- * larger part, after which the branch's sweep means nothing. */
+ * number of cuts. The analysis stops at the first cut where the profile
+ * enters a larger part. scratch holds 12 n doubles. */
 typedef struct mdc__crit_params {
     mdc_sweep_measure measure;
     mdc_smoothing smoothing;
@@ -32,7 +34,7 @@ typedef struct mdc__crit_params {
 } mdc__crit_params;
 
 size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const double *f,
-                            const uint32_t *h, const double *gap, size_t n, double *f_smooth,
-                            uint32_t *cuts, uint32_t *kinds, double *scratch);
+                            const double *f2, const uint32_t *h, const double *gap, size_t n,
+                            double *f_smooth, uint32_t *cuts, uint32_t *kinds, double *scratch);
 
 #endif /* MDC_SWEEP_H */

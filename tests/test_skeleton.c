@@ -104,7 +104,8 @@ TEST(appendix_a)
         const uint8_t *tr = mdc_skeleton_tree_edges(d);
         mdc_branch_info bi;
         ASSERT_TRUE(tr[0] && tr[1] && tr[2]);
-        ASSERT_EQ(mdc_decomp_branch_count(d), 1);
+        /* a path: one branch, and its twin from the other leaf */
+        ASSERT_EQ(mdc_decomp_branch_count(d), 2);
         bi.struct_size = sizeof bi;
         ASSERT_STATUS(mdc_decomp_get_branch(d, 0, &bi), MDC_OK);
         ASSERT_EQ(bi.edge_count, 3);
@@ -205,7 +206,26 @@ static const char *check_invariants(const mdc_mesh *m, const mdc_decomp *d)
         const uint32_t *boff, *be = mdc_decomp_branch_edges(d, &boff);
         size_t nb = mdc_decomp_branch_count(d), total = 0;
         unsigned char *used = (unsigned char *)calloc(ne ? ne : 1, 1);
-        for (size_t b = 0; b < nb; ++b)
+        for (size_t b = 0; b < nb; ++b) {
+            mdc_branch_info bi;
+            bi.struct_size = sizeof bi;
+            mdc_decomp_get_branch(d, b, &bi);
+            if (bi.twin != MDC_MESH_NONE) {
+                /* the same chain from its other leaf */
+                uint32_t tw = bi.twin, n1 = boff[b + 1] - boff[b];
+                if (tw >= b || boff[tw + 1] - boff[tw] != n1) {
+                    free(used);
+                    fail = "a twin branch does not mirror an earlier branch";
+                    goto out;
+                }
+                for (uint32_t i = 0; i < n1; ++i)
+                    if (be[boff[b] + i] != be[boff[tw + 1] - 1 - i]) {
+                        free(used);
+                        fail = "a twin branch is not its twin reversed";
+                        goto out;
+                    }
+                continue;
+            }
             for (uint32_t i = boff[b]; i < boff[b + 1]; ++i) {
                 if (!tr[be[i]] || used[be[i]]++) {
                     free(used);
@@ -214,6 +234,7 @@ static const char *check_invariants(const mdc_mesh *m, const mdc_decomp *d)
                 }
                 ++total;
             }
+        }
         free(used);
         if (total != tree_edges) {
             fail = "branches do not cover the tree";

@@ -72,9 +72,14 @@ typedef struct mdc_branch_info {
     uint32_t round;       /* peeling round; 0 for the first */
     double weight;        /* surface area of the union of its edges' ATLs */
     double length;        /* sum of its edge lengths */
+    /* The last chain of a tree runs from leaf to leaf and is swept from
+     * both ends: its second branch has the same edges in reverse and names
+     * the first here. MDC_MESH_NONE for every other branch. */
+    uint32_t twin;
 } mdc_branch_info;
 
-/* Branches in peeling order: branch 0 is swept first. */
+/* Branches in peeling order: branch 0 is swept first. Every tree edge lies
+ * in exactly one branch, apart from the twins (see mdc_branch_info.twin). */
 MDC_API size_t mdc_decomp_branch_count(const mdc_decomp *decomp);
 MDC_API mdc_status mdc_decomp_get_branch(const mdc_decomp *decomp, size_t branch,
                                          mdc_branch_info *info);
@@ -93,6 +98,9 @@ typedef struct mdc_sweep_sample {
     double t;          /* arc length of the plane's reference point path */
     double f;          /* F(t): perimeter or area of the cross-section */
     double f_smooth;   /* F after smoothing */
+    double f_other;    /* the other measure (area when F is the perimeter,
+                          perimeter when F is the area): the analysis looks
+                          at both */
     uint32_t h;        /* H(t): number of loops of the cross-section */
     uint32_t critical; /* nonzero at a critical point: 1 geometry, 2 topology */
     double point[3];   /* reference point of the plane */
