@@ -605,87 +605,24 @@ TEST(allocation_failure_loop)
 
 /* ---- the PSB meshes: agreement with the benchmark's evaluator -------------- */
 
-/* A minimal OBJ reader for the shared meshes (v and f records only, fan
- * triangulation), building the mesh with cleanup off so that triangle i is
- * line i of the .seg files. */
+/* The shared meshes with cleanup off, so that triangle i is line i of the
+ * .seg files. */
 static mdc_mesh *load_obj(const char *path)
 {
-    size_t size = 0, nv = 0, nf = 0, cv = 1024, cf = 1024;
-    unsigned char *text = test_read_file(path, &size);
-    double *v = NULL;
-    uint32_t *t = NULL;
+    mdc_mesh_params p;
     mdc_mesh *m = NULL;
-    char *s;
-    if (!text) return NULL;
-    v = (double *)malloc(cv * 3 * sizeof(double));
-    t = (uint32_t *)malloc(cf * 3 * sizeof(uint32_t));
-    s = (char *)text;
-    while (v && t && *s) {
-        char *eol = strchr(s, '\n');
-        if (eol) *eol = '\0';
-        if (s[0] == 'v' && s[1] == ' ') {
-            char *e = s + 1;
-            if (nv == cv) {
-                cv *= 2;
-                v = (double *)realloc(v, cv * 3 * sizeof(double));
-                if (!v) break;
-            }
-            for (int k = 0; k < 3; ++k) v[3 * nv + k] = strtod(e, &e);
-            ++nv;
-        } else if (s[0] == 'f' && s[1] == ' ') {
-            char *e = s + 1;
-            long idx[3], n = 0;
-            for (;;) {
-                char *next;
-                long x = strtol(e, &next, 10);
-                if (next == e) break;
-                e = next;
-                while (*e && *e != ' ' && *e != '\t') ++e; /* skip /vt/vn */
-                x = x > 0 ? x - 1 : (long)nv + x;
-                if (n < 3) idx[n] = x;
-                else idx[1] = idx[2], idx[2] = x;
-                ++n;
-                if (n >= 3) {
-                    if (nf == cf) {
-                        cf *= 2;
-                        t = (uint32_t *)realloc(t, cf * 3 * sizeof(uint32_t));
-                        if (!t) break;
-                    }
-                    for (int k = 0; k < 3; ++k) t[3 * nf + k] = (uint32_t)idx[k];
-                    ++nf;
-                }
-            }
-        }
-        if (!eol) break;
-        s = eol + 1;
-    }
-    if (v && t) m = make_mesh(v, nv, t, nf, 0, NULL);
-    free(v);
-    free(t);
-    free(text);
+    MDC_MESH_PARAMS_INIT(&p);
+    p.cleanup = 0;
+    if (mdc_mesh_read_file(path, MDC_FORMAT_AUTO, &p, &m, NULL) != MDC_OK) return NULL;
     return m;
 }
 
+/* n labels, or NULL; free with mdc_free(NULL, ...). */
 static uint32_t *load_seg(const char *path, size_t n)
 {
-    size_t size = 0, i = 0;
-    unsigned char *text = test_read_file(path, &size);
-    uint32_t *l;
-    char *s, *e;
-    if (!text) return NULL;
-    l = (uint32_t *)malloc(n * sizeof(uint32_t));
-    s = (char *)text;
-    while (l && i < n) {
-        unsigned long x = strtoul(s, &e, 10);
-        if (e == s) break;
-        l[i++] = (uint32_t)x;
-        s = e;
-    }
-    free(text);
-    if (l && i < n) {
-        free(l);
-        l = NULL;
-    }
+    uint32_t *l = NULL;
+    size_t count = 0;
+    if (mdc_seg_read_file(path, n, NULL, &l, &count, NULL) != MDC_OK) return NULL;
     return l;
 }
 
@@ -792,8 +729,9 @@ TEST(psb_agrees_with_segeval)
         ASSERT_NEAR(mean.gce, pc->gce, 1e-6);
         ASSERT_NEAR(mean.lce, pc->lce, 1e-6);
         if (pc->test_segments) ASSERT_EQ(mean.test_segments, pc->test_segments);
-        for (size_t r = 0; r < nref; ++r) free(refs[r]);
-        free(test);
+        for (size_t r = 0; r < nref; ++r) mdc_free(NULL, refs[r]);
+        if (pc->test >= 0) mdc_free(NULL, test);
+        else free(test);
         mdc_mesh_free(m);
         ++checked;
     }
