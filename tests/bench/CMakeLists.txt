@@ -9,3 +9,4 @@ function(mdc_add_bench name)
 endfunction()
 
 mdc_add_bench(render)
+mdc_add_bench(load)
