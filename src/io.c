@@ -201,8 +201,11 @@ mdc_status mdc__in_fill(mdc__in *in, size_t want)
     if (want > in->cap || !in->buf) {
         size_t cap = in->cap ? in->cap + in->cap / 2 : MDC__IN_CHUNK;
         unsigned char *nb;
-        /* a small file needs a window no larger than itself */
+        /* a small file needs a window no larger than itself; the floor
+         * keeps growth geometric when the size was wrong (a file that
+         * grows, or one that reports 0 bytes and has more) */
         if (!in->buf && in->total < (uint64_t)cap) cap = (size_t)in->total + 1;
+        if (cap < 4096) cap = 4096;
         if (cap < want) cap = want;
         nb = (unsigned char *)mdc__realloc(in->al, in->buf, cap);
         if (!nb) return MDC_ERROR_OUT_OF_MEMORY;
@@ -818,7 +821,7 @@ mdc_status mdc__read_soup(const mdc__alloc *al, const mdc_mesh_params *params, m
         format = mdc__sniff(in->p, (size_t)(in->end - in->p), in->total);
         if (format == MDC_FORMAT_AUTO)
             return mdc__fail(diag, MDC_ERROR_UNKNOWN_FORMAT, MDC_DIAG_NONE, 0, MDC_DIAG_NONE,
-                             in->total == 0 ? "the input is empty"
+                             in->end == in->p ? "the input is empty"
                                             : "the content is not OBJ, OFF, PLY or STL");
     }
     switch (format) {

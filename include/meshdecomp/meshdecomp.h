@@ -147,7 +147,8 @@ typedef enum mdc_format {
     MDC_FORMAT_STL_BINARY = 9
 } mdc_format;
 
-/* Returns a short static name ("obj", "ply-binary-le", ...), or "unknown". */
+/* Returns a short static name ("obj", "ply-binary-le", "auto", ...), or
+ * "unknown" for a value that is not an mdc_format. */
 MDC_API const char *mdc_format_name(mdc_format format);
 
 /* Returns the format implied by a path's extension (.obj .off .ply .stl,
@@ -156,9 +157,12 @@ MDC_API const char *mdc_format_name(mdc_format format);
 MDC_API mdc_format mdc_format_from_path(const char *path);
 
 /* Sniffs the format of the first `size` bytes of a file: OBJ, OFF, PLY
- * (with its encoding), ASCII or binary STL (a binary STL whose header begins
- * with "solid" is recognised by its size). Returns MDC_FORMAT_AUTO when
- * nothing matches. */
+ * (with its encoding; MDC_FORMAT_PLY when the format line lies beyond the
+ * bytes given), ASCII or binary STL. A binary STL is recognised when
+ * 84 + 50 * its triangle count equals `size`, which is tried before the
+ * word "solid" is trusted. Returns MDC_FORMAT_AUTO when nothing matches
+ * (an OFF file without its optional keyword is known by its extension
+ * only). */
 MDC_API mdc_format mdc_format_sniff(const void *data, size_t size);
 
 /* ------------------------------------------------------------------------ */
@@ -213,15 +217,28 @@ MDC_API mdc_status mdc_mesh_create(const void *positions, mdc_scalar_type type,
 
 /* Reads a mesh from a file. `format` MDC_FORMAT_AUTO picks the format by the
  * path's extension when it has a known one, and else by sniffing the content.
+ * Any PLY value reads whatever encoding the header declares; MDC_FORMAT_STL
+ * tells ASCII from binary by the content, STL_ASCII and STL_BINARY insist.
  * Polygons are fan-triangulated: face (a,b,c,d) gives (a,b,c), (a,c,d). Each
- * resulting triangle is one "input face". Errors carry the line (text) or
- * byte offset (binary) in diag. */
+ * resulting triangle is one "input face". STL shares no vertices: each facet
+ * gives three, which the cleanup welds (with cleanup 0 they stay apart).
+ * The file is read in windows of 1 MiB, never whole. Fails with
+ * MDC_ERROR_IO (cannot open or read), MDC_ERROR_UNKNOWN_FORMAT,
+ * MDC_ERROR_PARSE, MDC_ERROR_TRUNCATED (a count in a header that the bytes
+ * cannot hold, or data that stops early), MDC_ERROR_INDEX_OUT_OF_RANGE,
+ * MDC_ERROR_NON_FINITE (NaN, infinity, or a number beyond the double
+ * range), MDC_ERROR_LIMIT_EXCEEDED (max_vertices, max_faces,
+ * max_polygon_vertices, max_line_length), MDC_ERROR_UNSUPPORTED (binary or
+ * 4D OFF, PLY other than 1.0), MDC_ERROR_EMPTY_MESH (no faces) or
+ * MDC_ERROR_OUT_OF_MEMORY. Errors carry the 1-based line (text, and the
+ * header of a binary PLY) or the byte offset (binary) in diag. Numbers are
+ * read independently of the locale. */
 MDC_API mdc_status mdc_mesh_read_file(const char *path, mdc_format format,
                                       const mdc_mesh_params *params,
                                       mdc_mesh **out, mdc_diag *diag);
 
 /* Reads a mesh from memory; as mdc_mesh_read_file, but MDC_FORMAT_AUTO
- * always sniffs. The buffer is not kept. */
+ * always sniffs. The buffer is parsed in place, not copied, and not kept. */
 MDC_API mdc_status mdc_mesh_read_memory(const void *data, size_t size,
                                         mdc_format format,
                                         const mdc_mesh_params *params,
@@ -321,7 +338,9 @@ typedef struct mdc_write_params {
      * when labels are given). OFF: per-face colours (default 1). */
     int groups;
     /* Significant digits for text formats (default 9: exact for float32,
-     * 17 is exact for float64). */
+     * 17 is exact for float64; 0 or less means 9, more than 17 means 17).
+     * Numbers are written the same in every locale. Binary PLY stores
+     * doubles and is always exact; binary STL stores floats. */
     int precision;
 } mdc_write_params;
 
@@ -334,13 +353,20 @@ typedef int (*mdc_write_fn)(void *user, const void *data, size_t size);
 
 /* Writes the mesh in `format` (OBJ, OFF, PLY_ASCII, PLY_BINARY_LE,
  * PLY_BINARY_BE, PLY = binary LE, STL_ASCII, STL_BINARY, STL = binary).
- * labels may be NULL. */
+ * labels may be NULL; STL carries none. Colours come from one fixed
+ * palette (the renderer's), so files and pictures agree. OBJ groups list
+ * the faces label by label in increasing label order, each group in face
+ * order. A binary STL header never begins with "solid". Fails with
+ * MDC_ERROR_INVALID_ARGUMENT, MDC_ERROR_IO (the sink refused) or
+ * MDC_ERROR_OUT_OF_MEMORY (through the mesh's allocator). */
 MDC_API mdc_status mdc_mesh_write(const mdc_mesh *mesh, mdc_format format,
                                   const uint32_t *labels,
                                   const mdc_write_params *params,
                                   mdc_write_fn write, void *user, mdc_diag *diag);
 
-/* As mdc_mesh_write, to a file. MDC_FORMAT_AUTO: by the path's extension. */
+/* As mdc_mesh_write, to a file. MDC_FORMAT_AUTO: by the path's extension
+ * (MDC_ERROR_UNKNOWN_FORMAT when it names no format). On failure the
+ * partial file is removed. */
 MDC_API mdc_status mdc_mesh_write_file(const mdc_mesh *mesh, const char *path,
                                        mdc_format format, const uint32_t *labels,
                                        const mdc_write_params *params,
@@ -354,7 +380,8 @@ MDC_API mdc_status mdc_mesh_write_file(const mdc_mesh *mesh, const char *path,
  * entries that the caller frees with mdc_free(allocator, *labels).
  * expected_count: when nonzero, a file with another number of labels fails
  * with MDC_ERROR_SIZE_MISMATCH. Labels above UINT32_MAX - 1, negative or
- * non-integer values fail with MDC_ERROR_PARSE (diag.line). */
+ * non-integer values fail with MDC_ERROR_PARSE (diag.line); a line longer
+ * than 1 MiB fails with MDC_ERROR_LIMIT_EXCEEDED. */
 MDC_API mdc_status mdc_seg_read_memory(const void *data, size_t size,
                                        size_t expected_count,
                                        const mdc_allocator *allocator,
@@ -365,7 +392,7 @@ MDC_API mdc_status mdc_seg_read_file(const char *path, size_t expected_count,
                                      const mdc_allocator *allocator,
                                      uint32_t **labels, size_t *count,
                                      mdc_diag *diag);
-/* Writes one label per line. */
+/* Writes one label per line. Allocates nothing. */
 MDC_API mdc_status mdc_seg_write(const uint32_t *labels, size_t count,
                                  mdc_write_fn write, void *user, mdc_diag *diag);
 MDC_API mdc_status mdc_seg_write_file(const char *path, const uint32_t *labels,
