@@ -24,6 +24,10 @@
 
 #define NONE UINT32_MAX
 #define PI 3.14159265358979323846
+/* A limb cut off at a junction forked the tube there when its cross-
+ * section was at least this share of the section the sweep through the
+ * junction meets: the arms of a Y are ~1, a leg on a body ~0.2-0.4. */
+#define FORK_RATIO 0.6
 
 /* ---- small helpers ------------------------------------------------------- */
 
@@ -142,8 +146,8 @@ typedef struct trans {
 /* The significant steep transitions of one profile g (the log of a length:
  * log P, or log sqrt(A)) whose local radius is rho. Writes them to out in
  * order of their cut; returns how many. */
-static size_t transitions(const double *t, const double *g, const double *rho, size_t n,
-                          double ljump, double *slope, trans *out)
+static size_t transitions(const double *t, const double *g, const double *rho, const double *gap,
+                          size_t n, double ljump, double *slope, trans *out)
 {
     const double steep = 0.5; /* relative change of radius per radius travelled */
     /* where a transition starts: the size within 15% of the thin side's
@@ -174,13 +178,23 @@ static size_t transitions(const double *t, const double *g, const double *rho, s
             ++i;
             continue;
         }
-        /* the steep core of a transition, and its steepest sample */
+        /* the steep core of a transition; its steepest point comes from a
+         * window a tenth as wide, which finds where a sharp step is (the
+         * wide window sees a step from a radius away on both sides) */
         sign = slope[i] > 0 ? 1 : -1;
         j = i;
+        while (j + 1 < n && slope[j + 1] * sign >= steep) ++j;
         steepest = i;
-        while (j + 1 < n && slope[j + 1] * sign >= steep) {
-            ++j;
-            if (slope[j] * sign > slope[steepest] * sign) steepest = j;
+        {
+            double best = -DBL_MAX;
+            for (size_t k = i; k <= j; ++k) {
+                double hw = 0.05 * rho[k];
+                double d = (interp(t, g, n, t[k] + hw) - interp(t, g, n, t[k] - hw)) * sign;
+                if (d > best) {
+                    best = d;
+                    steepest = k;
+                }
+            }
         }
         /* the level on the thin side (before a rise, after a fall) and the
          * level one local radius into the thick side; the cut goes at the
@@ -228,7 +242,18 @@ static size_t transitions(const double *t, const double *g, const double *rho, s
             cut = steepest;
             while (cut < b && g[cut] > lim) ++cut;
         }
-        /* a fall near the end is the far end's cap closing, not a cut */
+        /* A fall near the end is the far end's cap closing, and a fall
+         * where the outline opens is the sweep running into surface that
+         * is already assigned: neither is a narrowing of the shape. */
+        if (sign < 0 && gap) {
+            double gmax = 0.0;
+            for (size_t k = a; k <= b; ++k)
+                if (gap[k] > gmax) gmax = gap[k];
+            if (gmax >= 0.15) {
+                i = j + 1;
+                continue;
+            }
+        }
         if (mag >= ljump && cut >= cap_end && (sign > 0 || cut < end_cap) &&
             (nt == 0 || cut > out[nt - 1].cut)) {
             out[nt].cut = (uint32_t)cut;
@@ -263,7 +288,9 @@ static void log_profile(const double *fs, const uint32_t *h, size_t n, int is_ar
 
 size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const double *f,
                             const double *f2, const uint32_t *h, const double *gap, size_t n,
-                            double *fs, uint32_t *cuts, uint32_t *kinds, double *scratch)
+                            const uint32_t *forks, const double *fork_size, size_t nforks,
+                            double *fs, uint32_t *cuts, uint32_t *kinds, int *entered,
+                            double *scratch)
 {
     /* scratch: 8 n doubles and 2 n transitions (4 doubles' worth) */
     double *g1 = scratch, *r1 = scratch + n, *g2 = scratch + 2 * n, *r2 = scratch + 3 * n;
@@ -274,13 +301,14 @@ size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const d
     size_t n1, n2, ncut = 0;
     int last_sign = 0;
 
+    *entered = 0;
     if (n < 3) {
         if (n) memcpy(fs, f, n * sizeof(double));
         return 0;
     }
     smooth(cp, f, n, fs, win);
     log_profile(fs, h, n, area1, cp->noise, g1, r1);
-    n1 = transitions(t, g1, r1, n, ljump, slope, tr);
+    n1 = transitions(t, g1, r1, gap, n, ljump, slope, tr);
     n2 = 0;
     if (f2) {
         /* The other measure sees what this one misses: along a wing the
@@ -288,7 +316,47 @@ size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const d
          * flat part can change its area without its perimeter. */
         smooth(cp, f2, n, fs2, win);
         log_profile(fs2, h, n, !area1, cp->noise, g2, r2);
-        n2 = transitions(t, g2, r2, n, ljump, slope, tr + n1);
+        n2 = transitions(t, g2, r2, gap, n, ljump, slope, tr + n1);
+    }
+    if (forks) {
+        /* Topology (T(t) = 0) where the sweep passes a junction at which
+         * an earlier branch cut off a limb whose cross-section was at least
+         * FORK_RATIO of the section here: the tube forked there (a Y), as
+         * opposed to a thin limb leaving a body (a leg), where the section
+         * stays one. */
+        size_t nt0 = n1 + n2;
+        for (size_t k = 0; k < nforks; ++k) {
+            uint32_t at = forks[2 * k];
+            double limb = fork_size[k], before, after;
+            if (at == 0 || at >= n) continue;
+            /* the sections met before the junction and one radius past it:
+             * a fork has three tubes of comparable size (a Y); a thin one
+             * leaving a thick tube (a bridge off a ring) is not one */
+            before = fs[at - 1];
+            after = interp(t, fs, n, t[at] + r1[at - 1]);
+            if (area1) {
+                limb = sqrt(limb);
+                before = sqrt(before);
+                after = sqrt(after > 0 ? after : 0);
+            }
+            if (!(limb >= FORK_RATIO * before) || !(after >= FORK_RATIO * before) ||
+                !(after >= FORK_RATIO * limb))
+                continue;
+            tr[nt0].cut = at - 1;
+            tr[nt0].sign = 2;
+            ++nt0;
+        }
+        /* insert them into the second list, which must stay sorted */
+        for (size_t q = n1 + n2; q < nt0; ++q) {
+            trans x = tr[q];
+            size_t k = q;
+            while (k > n1 && tr[k - 1].cut > x.cut) {
+                tr[k] = tr[k - 1];
+                --k;
+            }
+            tr[k] = x;
+        }
+        n2 = nt0 - n1;
     }
     {
         /* merge the two lists by cut; of two cuts within one radius keep
@@ -306,7 +374,7 @@ size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const d
         }
         for (size_t k = 0; k < na; ++k) {
             const trans x = all[k];
-            if (x.sign > 0 && ncut > 0 && last_sign < 0 &&
+            if (x.sign == 1 && ncut > 0 && last_sign < 0 &&
                 t[x.cut] - t[cuts[ncut - 1]] < 2.0 * r1[cuts[ncut - 1]]) {
                 /* a fall and a rise within two radii: one neck, cut at its
                  * narrowest */
@@ -314,20 +382,23 @@ size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const d
                 for (size_t q = lo; q <= x.cut; ++q)
                     if (fs[q] < fs[best]) best = q;
                 cuts[ncut - 1] = (uint32_t)best;
+                *entered = 1;
                 return ncut;
             }
             if (ncut == 0 || x.cut > cuts[ncut - 1]) {
                 cuts[ncut] = x.cut;
-                kinds[ncut] = 1;
+                kinds[ncut] = x.sign == 2 ? 2 : 1;
                 ++ncut;
                 last_sign = x.sign;
             }
             /* entering a larger part: what follows is for the branches
              * that continue through it */
-            if (x.sign > 0) return ncut;
+            if (x.sign > 0) {
+                *entered = 1;
+                return ncut;
+            }
         }
     }
-    (void)gap;
     return ncut;
 }
 
@@ -357,11 +428,19 @@ typedef struct sstate {
     size_t nseg, cseg;
     vec32 front, nfront, stack, visited;
     double visited_area;  /* surface the current sweep has reached */
+    double near_c[3];     /* centre of the last cross-section */
+    double near_r2;       /* squared reach of the flood around it */
     double median_edge;
     /* samples of the current branch */
     double *st, *sf, *sf2, *sg, *sp, *sn, *sfs;
     uint32_t *sh;
     size_t ns, cs;
+    /* junctions: the cross-section of the limb cut off there (0: none),
+     * and where the current sweep passed the junctions on its path */
+    double *limb;         /* nn */
+    uint32_t *fork_at;    /* 2 per checkpoint: sample, skeleton vertex */
+    double *fork_size;
+    size_t nfork, cfork;
     /* components */
     uint32_t *comp_branch;
     double *comp_t0, *comp_t1;
@@ -452,6 +531,21 @@ static int reach_neighbours(sstate *s, uint32_t t0, const double *p, const doubl
                 if (g == t || s->stamp[g] == s->cur || s->d->tri_comp[g] != NONE || !s->valid[g]) continue;
                 below = classify(s, g, p, n, dv);
                 if (below == 0) continue;
+                if (below == 3) {
+                    /* Only what the moving section has passed is swept:
+                     * behind a plane that turned along a curved part (a
+                     * ring, a bend) lies surface it never crossed, which a
+                     * flood of the whole half-space would take. */
+                    const uint32_t *tv = m->tri + 3 * (size_t)g;
+                    double best = DBL_MAX;
+                    for (int c = 0; c < 3; ++c) {
+                        const double *x = s->q + 3 * (size_t)tv[c];
+                        double dd[3] = {x[0] - s->near_c[0], x[1] - s->near_c[1], x[2] - s->near_c[2]};
+                        double d2 = dot3(dd, dd);
+                        if (d2 < best) best = d2;
+                    }
+                    if (best > s->near_r2) continue;
+                }
                 s->stamp[g] = s->cur;
                 s->front_at[g] = sample;
                 s->visited_area += s->area[g];
@@ -809,6 +903,22 @@ static int sweep_branch(sstate *s, uint32_t b)
         }
     }
     if (seedt == NONE) return 1;
+    /* junctions on the path where an earlier branch cut a limb off */
+    s->nfork = 0;
+    for (uint32_t i = br->vert_off[b] + 1; i + 1 < br->vert_off[b + 1]; ++i) {
+        uint32_t v = br->verts[i];
+        if (!(s->limb[v] > 0.0)) continue;
+        if (s->nfork == s->cfork) {
+            size_t c1 = s->cfork, c2 = s->cfork;
+            if (!grow(s->al, (void **)&s->fork_at, &c1, s->nfork + 1, 2 * sizeof(uint32_t))) return 0;
+            if (!grow(s->al, (void **)&s->fork_size, &c2, s->nfork + 1, sizeof(double))) return 0;
+            s->cfork = c1 < c2 ? c1 : c2;
+        }
+        s->fork_at[2 * s->nfork] = 0; /* not passed yet */
+        s->fork_at[2 * s->nfork + 1] = v;
+        s->fork_size[s->nfork] = s->limb[v];
+        s->nfork++;
+    }
     /* the plane starts at the seed's lowest vertex */
     for (int c = 0; c < 3; ++c) p[c] = lp[c] + seed_d * n[c];
     s->stamp[seedt] = s->cur;
@@ -817,6 +927,8 @@ static int sweep_branch(sstate *s, uint32_t b)
     s->visited_area = s->area[seedt];
     if (!vec_push(s->al, &s->front, seedt) || !vec_push(s->al, &s->visited, seedt)) return 0;
     budget = 4.0 * br->weight[b] + 1e-300;
+    memcpy(s->near_c, p, sizeof s->near_c);
+    s->near_r2 = (3.0 * s->median_edge) * (3.0 * s->median_edge);
     if (!push_sample(s, 0.0, 0.0, 0.0, 0, 0.0, p, n)) return 0;
 
     while (s->front.n > 0 && nsteps++ < max_steps) {
@@ -858,11 +970,28 @@ static int sweep_branch(sstate *s, uint32_t b)
             s->front = s->nfront;
             s->nfront = tmp;
         }
+        /* the junctions the plane has now passed */
+        for (size_t k = 0; k < s->nfork; ++k)
+            if (s->fork_at[2 * k] == 0) {
+                const double *x = sk->npos + 3 * (size_t)s->fork_at[2 * k + 1];
+                double dd[3] = {x[0] - p[0], x[1] - p[1], x[2] - p[2]};
+                if (dot3(dd, n) < 0.0) s->fork_at[2 * k] = (uint32_t)s->ns;
+            }
         /* 3. the cross-section */
         s->nfront.n = 0;
         if (!cross_section(s, p, n, pp->measure, sample, &sec)) return 0;
         if (!push_sample(s, t, sec.f, sec.f2, sec.h, sec.gap, sec.centroid, n)) return 0;
 
+        /* the flood may reach three local radii around this section */
+        if (sec.f > 0) {
+            double r = pp->measure == MDC_MEASURE_AREA ? sqrt(sec.f2 > 0 ? sec.f2 : 0) : sec.f;
+            double reach;
+            r /= 2.0 * PI * (sec.h > 1 ? (double)sec.h : 1.0);
+            reach = 3.0 * r;
+            if (reach < 3.0 * s->median_edge) reach = 3.0 * s->median_edge;
+            memcpy(s->near_c, sec.centroid, sizeof s->near_c);
+            s->near_r2 = reach * reach;
+        }
         /* 4. orientation: towards the natural axis of the volume, bounded */
         if (sec.ns[0] != 0.0 || sec.ns[1] != 0.0 || sec.ns[2] != 0.0) {
             double max_turn = pp->max_turn_degrees * PI / 180.0;
@@ -899,13 +1028,27 @@ static int extract(sstate *s, uint32_t b, double *scratch_d, uint32_t *cuts, uin
     mdc__crit_params cp;
     size_t nc;
     uint32_t prev = 0;
+    int entered = 0;
     cp.measure = d->params.measure;
     cp.smoothing = d->params.smoothing;
     cp.smoothing_width = d->params.smoothing_width;
     cp.jump = d->params.critical_jump;
     cp.noise = d->params.noise_threshold;
-    nc = mdc__critical_points(&cp, s->st, s->sf, s->sf2, s->sh, s->sg, s->ns, s->sfs, cuts, kinds,
-                              scratch_d);
+    {
+        /* keep the junctions the sweep passed, as (sample, vertex) */
+        size_t w = 0;
+        for (size_t k = 0; k < s->nfork; ++k)
+            if (s->fork_at[2 * k] != 0) {
+                s->fork_at[2 * w] = s->fork_at[2 * k];
+                s->fork_at[2 * w + 1] = s->fork_at[2 * k + 1];
+                s->fork_size[w] = s->fork_size[k];
+                ++w;
+            }
+        s->nfork = w;
+        /* fork_at holds pairs; the analysis reads the samples at even slots */
+    }
+    nc = mdc__critical_points(&cp, s->st, s->sf, s->sf2, s->sh, s->sg, s->ns, s->fork_at,
+                              s->fork_size, s->nfork, s->sfs, cuts, kinds, &entered, scratch_d);
     for (size_t j = 0; j < nc; ++j) {
         uint32_t c = cuts[j], id = (uint32_t)s->ncomp;
         size_t count = 0;
@@ -919,6 +1062,14 @@ static int extract(sstate *s, uint32_t b, double *scratch_d, uint32_t *cuts, uin
         if (count == 0) continue;
         if (!add_component(s, b, s->st[prev], s->st[c])) return 0;
         prev = c;
+    }
+    /* A branch that ran into a larger part left a limb at its junction:
+     * remember how big the limb's cross-section was, for the fork test of
+     * the branches that pass through that junction later. */
+    if (entered && nc > 0) {
+        uint32_t j = d->br.end[b];
+        double size = s->sfs[cuts[nc - 1]];
+        if (size > s->limb[j]) s->limb[j] = size;
     }
     /* mark the critical samples for the diagnostics */
     for (size_t i = 0; i < s->ns; ++i) kinds[s->ns + i] = 0;
@@ -944,6 +1095,7 @@ static int save_samples(sstate *s, const uint32_t *crit)
             smp.f_other = s->sf2[i] / (d->frame.scale * d->frame.scale);
         }
         smp.h = s->sh[i];
+        smp.gap = s->sg[i];
         smp.critical = crit[i];
         mdc__frame_unapply(&d->frame, s->sp + 3 * i, smp.point);
         memcpy(dir, s->sn + 3 * i, sizeof dir);
@@ -959,7 +1111,7 @@ static void sstate_free(sstate *s)
     void *a[] = {s->stamp, s->front_at, s->state, s->valid, s->area, s->secstamp,
                  s->segs, s->front.v, s->nfront.v, s->stack.v, s->visited.v, s->st,
                  s->sf, s->sf2, s->sg, s->sp, s->sn, s->sfs, s->sh, s->comp_branch, s->comp_t0,
-                 s->comp_t1};
+                 s->comp_t1, s->limb, s->fork_at, s->fork_size};
     for (size_t i = 0; i < sizeof a / sizeof a[0]; ++i) mdc__free(al, a[i]);
     mdc__buf_free(al, &s->all);
 }
@@ -986,9 +1138,10 @@ mdc_status mdc__sweep_all(mdc_decomp *d, const mdc__progress *prog, mdc_diag *di
     s.valid = (uint8_t *)mdc__malloc_array(al, m->nf ? m->nf : 1, 1);
     s.area = (double *)mdc__malloc_array(al, m->nf ? m->nf : 1, sizeof(double));
     s.secstamp = (uint32_t *)mdc__calloc_array(al, m->nf ? m->nf : 1, sizeof(uint32_t));
+    s.limb = (double *)mdc__calloc_array(al, d->skel.nn ? d->skel.nn : 1, sizeof(double));
     d->sw.sample_off = (uint32_t *)mdc__calloc_array(al, d->br.nb + 1, sizeof(uint32_t));
     if (!d->tri_comp || !s.stamp || !s.front_at || !s.state || !s.valid || !s.area || !s.secstamp ||
-        !d->sw.sample_off)
+        !s.limb || !d->sw.sample_off)
         goto done;
     memset(d->tri_comp, 0xff, (m->nf ? m->nf : 1) * sizeof(uint32_t));
     for (size_t t = 0; t < m->nf; ++t) {

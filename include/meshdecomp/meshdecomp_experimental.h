@@ -101,6 +101,9 @@ typedef struct mdc_sweep_sample {
     double f_other;    /* the other measure (area when F is the perimeter,
                           perimeter when F is the area): the analysis looks
                           at both */
+    double gap;        /* share of the outline missing where it crosses
+                          already assigned surface (open loops, closed by
+                          straight chords), 0 .. 1 */
     uint32_t h;        /* H(t): number of loops of the cross-section */
     uint32_t critical; /* nonzero at a critical point: 1 geometry, 2 topology */
     double point[3];   /* reference point of the plane */
