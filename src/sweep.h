@@ -24,7 +24,12 @@ mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_
  * entries) and the cut sample indices, increasing, to cuts (at most n);
  * kinds[i] receives 1 (geometry) or 2 (topology) for each cut. Returns the
  * number of cuts. The analysis stops at the first cut where the profile
- * enters a larger part. scratch holds 12 n doubles. */
+ * enters a larger part, and *entered tells whether it did. forks holds
+ * nforks pairs (sample at which the plane passed a junction where an
+ * earlier branch cut off a limb, the junction's skeleton vertex), and
+ * fork_size the measure of each limb's cross-section: a limb of a size
+ * comparable to the section met at the junction makes a topology cut
+ * there (a fork). scratch holds 12 n doubles. */
 typedef struct mdc__crit_params {
     mdc_sweep_measure measure;
     mdc_smoothing smoothing;
@@ -35,6 +40,8 @@ typedef struct mdc__crit_params {
 
 size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const double *f,
                             const double *f2, const uint32_t *h, const double *gap, size_t n,
-                            double *f_smooth, uint32_t *cuts, uint32_t *kinds, double *scratch);
+                            const uint32_t *forks, const double *fork_size, size_t nforks,
+                            double *f_smooth, uint32_t *cuts, uint32_t *kinds, int *entered,
+                            double *scratch);
 
 #endif /* MDC_SWEEP_H */
