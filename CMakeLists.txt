@@ -134,6 +134,15 @@ if(MDC_INSTALL)
   install(FILES ${PROJECT_BINARY_DIR}/meshdecompConfig.cmake
     ${PROJECT_BINARY_DIR}/meshdecompConfigVersion.cmake
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshdecomp)
+  # The .pc file is relocatable: prefix is found from where the file lies,
+  # so a staged or moved install (cmake --install --prefix) still works.
+  file(RELATIVE_PATH MDC_PC_REL "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
+  string(REGEX REPLACE "/$" "" MDC_PC_REL "${MDC_PC_REL}")
+  if(MDC_PC_REL STREQUAL "")
+    set(MDC_PC_PREFIX "\${pcfiledir}")
+  else()
+    set(MDC_PC_PREFIX "\${pcfiledir}/${MDC_PC_REL}")
+  endif()
   if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
     set(MDC_PC_LIBDIR "${CMAKE_INSTALL_LIBDIR}")
   else()
