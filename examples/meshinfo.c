@@ -5,6 +5,8 @@
  * For each file: its format, the vertices and faces as read and after
  * cleanup, what the cleanup did, boundary and non-manifold counts,
  * connected parts with the genus of the closed ones, and the bounding box.
+ * A .seg file (one label per face) gives its label count, as input_faces,
+ * and how many distinct labels it holds.
  * --json prints one JSON object per file per line instead. A file that
  * cannot be read gives one line on stderr, naming the file, the position
  * and the reason, and the exit status is 1 (2 for a bad command line).
@@ -195,6 +197,42 @@ static void print_text(const char *path, const mdc_mesh *m, const mdc_mesh_stats
            s->bbox_min[2], s->bbox_max[0], s->bbox_max[1], s->bbox_max[2]);
 }
 
+static int cmp_u32(const void *a, const void *b)
+{
+    uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
+    return (x > y) - (x < y);
+}
+
+static int is_seg(const char *path)
+{
+    size_t n = strlen(path);
+    return n >= 4 && (strcmp(path + n - 4, ".seg") == 0 || strcmp(path + n - 4, ".SEG") == 0);
+}
+
+/* A segmentation: its labels, one per face. Returns the status. */
+static mdc_status seg_info(const char *path, int json, mdc_diag *d)
+{
+    uint32_t *l = NULL;
+    size_t n = 0, distinct = 0;
+    uint32_t largest = 0;
+    mdc_status st = mdc_seg_read_file(path, 0, NULL, &l, &n, d);
+    if (st != MDC_OK) return st;
+    qsort(l, n, sizeof *l, cmp_u32);
+    for (size_t i = 0; i < n; ++i) distinct += i == 0 || l[i] != l[i - 1];
+    if (n) largest = l[n - 1];
+    if (json) {
+        printf("{\"file\":");
+        json_string(stdout, path);
+        printf(",\"format\":\"seg\",\"input_faces\":%zu,\"labels\":%zu,\"distinct_labels\":%zu,"
+               "\"largest_label\":%lu}\n", n, n, distinct, (unsigned long)largest);
+    } else {
+        printf("%s\n  format          seg\n  labels          %zu (one per face), %zu distinct, "
+               "largest %lu\n", path, n, distinct, (unsigned long)largest);
+    }
+    mdc_free(NULL, l);
+    return MDC_OK;
+}
+
 /* One line on stderr: file, position, message, status. */
 static void report(const char *path, mdc_status st, const mdc_diag *d)
 {
@@ -224,7 +262,17 @@ int main(int argc, char **argv)
         mdc_mesh *m = NULL;
         mdc_diag d;
         mdc_mesh_stats s;
-        mdc_status st = mdc_mesh_read_file(argv[i], MDC_FORMAT_AUTO, &p, &m, &d);
+        mdc_status st;
+        if (is_seg(argv[i])) {
+            st = seg_info(argv[i], o.json, &d);
+            if (st != MDC_OK) {
+                report(argv[i], st, &d);
+                failed = 1;
+            }
+            fflush(stdout);
+            continue;
+        }
+        st = mdc_mesh_read_file(argv[i], MDC_FORMAT_AUTO, &p, &m, &d);
         if (st != MDC_OK) {
             report(argv[i], st, &d);
             failed = 1;

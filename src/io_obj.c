@@ -165,6 +165,10 @@ static mdc_status obj_corner(obj *o, const char **pp, const char *e, uint32_t *v
     mdc_status st;
     char q[104];
     if (!obj_int(&p, e, &v)) goto bad;
+    if (v >= (int64_t)1 << 40 || v <= -((int64_t)1 << 40))
+        return obj_fail(o, MDC_ERROR_INDEX_OUT_OF_RANGE, o->s->nf,
+                        "vertex index %s is beyond any possible vertex count",
+                        mdc__quote(q, t, mdc__token_end(t, e)));
     st = obj_resolve(o, 0, v, o->s->nv, o->pr->max_vertices, vi);
     if (st != MDC_OK) return st;
     if (p < e && *p == '/') {

@@ -90,7 +90,9 @@ static mdc_status off_read(const mdc__alloc *al, const mdc_mesh_params *pr, off 
     /* keyword, then the counts on its line or on the next one */
     r = off_line(o, &ls, &le, &st);
     if (r < 0) return st;
-    if (r == 0) return off_fail(o, MDC_ERROR_PARSE, MDC_DIAG_NONE, "the file is empty");
+    if (r == 0)
+        return mdc__fail(o->diag, MDC_ERROR_PARSE, MDC_DIAG_NONE, 0, MDC_DIAG_NONE,
+                         "the file is empty or holds only comments");
     p = ls;
     t = mdc__token_end(p, le);
     if (mdc__is_off_keyword(p, t)) {

@@ -137,11 +137,18 @@ static mdc_status ply_header(ply *P)
         } else if (word_is(w, we, "element")) {
             ply_elem ne;
             const char *n, *ne_, *c, *ce;
-            uint64_t count;
+            uint64_t count = 0;
+            mdc__num cr = MDC__NUM_SYNTAX;
+            const char *cb;
             memset(&ne, 0, sizeof ne);
-            if (!next_word(&p, le, &n, &ne_) || !next_word(&p, le, &c, &ce) ||
-                mdc__parse_uint64(&c, ce, &count) != MDC__NUM_OK || c != ce ||
-                next_word(&p, le, &w, &we))
+            if (next_word(&p, le, &n, &ne_) && next_word(&p, le, &c, &ce)) {
+                cb = c;
+                cr = mdc__parse_uint64(&c, ce, &count);
+                if (cr == MDC__NUM_OVERFLOW)
+                    return ply_fail(P, MDC_ERROR_LIMIT_EXCEEDED, P->lr.line, MDC_DIAG_NONE, MDC_DIAG_NONE,
+                                    "element count %s does not fit in 64 bits", mdc__quote(q, cb, ce));
+            }
+            if (cr != MDC__NUM_OK || c != ce || next_word(&p, le, &w, &we))
                 return ply_fail(P, MDC_ERROR_PARSE, P->lr.line, MDC_DIAG_NONE, MDC_DIAG_NONE,
                                 "expected \"element <name> <count>\", found %s", mdc__quote(q, ls, le));
             ne.count = count;

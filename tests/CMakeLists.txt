@@ -34,6 +34,25 @@ mdc_add_test(mesh)
 
 # ---- files in and out ----
 mdc_add_test(io)
+# Hostile inputs (issue 7): meshinfo --json on every file of our manifest
+# and of the shared one, each checked against its expected outcome. Once
+# the decomposer's command-line program exists (target meshdecomp_cli), it
+# also runs on the files that must decompose, with MDC_HOSTILE_DECOMP_ARGS
+# (@FILE@ stands for the file).
+set(MDC_HOSTILE_DECOMP_ARGS "@FILE@" CACHE STRING "Arguments of meshdecomp_cli in the hostile tests")
+if(TARGET meshinfo)
+  set(_mdc_decomp "")
+  if(TARGET meshdecomp_cli)
+    set(_mdc_decomp "-DDECOMP=$<TARGET_FILE:meshdecomp_cli>" "-DDECOMP_ARGS=${MDC_HOSTILE_DECOMP_ARGS}")
+  endif()
+  add_test(NAME hostile COMMAND ${CMAKE_COMMAND} -DMESHINFO=$<TARGET_FILE:meshinfo>
+    -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/hostile ${_mdc_decomp}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/hostile/run_hostile.cmake)
+  add_test(NAME hostile_shared COMMAND ${CMAKE_COMMAND} -DMESHINFO=$<TARGET_FILE:meshinfo>
+    -DDIR=${MDC_SHARED_DIR}/data/hostile ${_mdc_decomp}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/hostile/run_hostile.cmake)
+  set_tests_properties(hostile hostile_shared PROPERTIES TIMEOUT 900)
+endif()
 
 # ---- synthetic shapes ----
 mdc_add_test(shapes)
