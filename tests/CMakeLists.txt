@@ -29,8 +29,38 @@ function(mdc_add_test name)
   endif()
 endfunction()
 
-# ---- foundation (mesh model, API) ----
+# ---- foundation (mesh model, API, packaging) ----
 mdc_add_test(mesh)
+
+# The public headers as C++, linked against the shared library.
+include(CheckLanguage)
+check_language(CXX)
+if(CMAKE_CXX_COMPILER)
+  enable_language(CXX)
+  add_executable(test_cpp test_cpp.cpp)
+  set_target_properties(test_cpp PROPERTIES CXX_STANDARD 11 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  target_link_libraries(test_cpp PRIVATE meshdecomp)
+  add_test(NAME cpp_consumer COMMAND test_cpp)
+endif()
+
+# The shared library exports exactly the listed mdc_ symbols.
+find_program(MDC_NM NAMES nm llvm-nm)
+if(MDC_NM AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  add_test(NAME exported_symbols COMMAND ${CMAKE_COMMAND}
+    -DLIB=$<TARGET_FILE:meshdecomp> -DLIST=${CMAKE_CURRENT_SOURCE_DIR}/exported_symbols.txt
+    -DNM=${MDC_NM} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.cmake)
+endif()
+
+# Consumers built against a staged install (find_package, pkg-config) and
+# through add_subdirectory. Sanitizer builds would need the consumers to be
+# sanitized too, so they skip this.
+if(MDC_INSTALL AND NOT MDC_SANITIZE AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  add_test(NAME consumers COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumers -DC_COMPILER=${CMAKE_C_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumers.cmake)
+  set_tests_properties(consumers PROPERTIES TIMEOUT 600)
+endif()
 
 # ---- files in and out ----
 mdc_add_test(io)
