@@ -8,6 +8,7 @@
 #include "test.h"
 
 #include <float.h>
+#include <locale.h>
 #include <math.h>
 
 #define IO_DIR MDC_TEST_SOURCE_DIR "/tests/data/io/"
@@ -1013,6 +1014,38 @@ TEST(binary_stl_header_never_says_solid)
     mdc_mesh_free(m);
 }
 
+TEST(numbers_ignore_the_locale)
+{
+    /* a locale with a decimal comma changes printf and strtod, never us */
+    static const char *const names[] = {"de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8", "ru_RU.UTF-8", "de_DE"};
+    const char *got = NULL;
+    mdc_mesh *m = NULL, *back = NULL;
+    sink s = sink_make();
+    mdc_write_params w;
+    for (size_t i = 0; i < sizeof names / sizeof names[0] && !got; ++i)
+        if (setlocale(LC_NUMERIC, names[i]) && localeconv()->decimal_point[0] == ',') got = names[i];
+    if (!got) {
+        setlocale(LC_NUMERIC, "C");
+        printf("  skip: no locale with a decimal comma is installed\n");
+        return;
+    }
+    printf("  under %s\n", got);
+    m = test_mesh(5, NULL);
+    MDC_WRITE_PARAMS_INIT(&w);
+    w.precision = 17;
+    ASSERT_STATUS(mdc_mesh_write(m, MDC_FORMAT_OBJ, NULL, &w, sink_write, &s, NULL), MDC_OK);
+    for (const char *l = (const char *)s.data; l; l = strchr(l, '\n') ? strchr(l, '\n') + 1 : NULL)
+        if (l[0] == 'v') ASSERT_TRUE(strcspn(l, ",\n") == strcspn(l, "\n")); /* no comma on v lines */
+    ASSERT_STATUS(mdc_mesh_read_memory(s.data, s.size, MDC_FORMAT_OBJ, NULL, &back, NULL), MDC_OK);
+    setlocale(LC_NUMERIC, "C");
+    ASSERT_EQ(mdc_mesh_vertex_count(back), mdc_mesh_vertex_count(m));
+    ASSERT_TRUE(memcmp(mdc_mesh_positions(back), mdc_mesh_positions(m),
+                       3 * sizeof(double) * mdc_mesh_vertex_count(m)) == 0);
+    mdc_mesh_free(back);
+    mdc_mesh_free(m);
+    free(s.data);
+}
+
 /* ---- .seg -------------------------------------------------------------------- */
 
 TEST(seg_files)
@@ -1191,6 +1224,7 @@ int main(void)
     RUN(round_trips_through_every_writer);
     RUN(writer_errors);
     RUN(binary_stl_header_never_says_solid);
+    RUN(numbers_ignore_the_locale);
     RUN(seg_files);
     RUN(allocation_failure_while_reading);
     RUN(allocation_failure_while_writing);
