@@ -794,6 +794,151 @@ static double tri_area(const double *q, const uint32_t *t)
     return 0.5 * sqrt(x * x + y * y + z * z);
 }
 
+/* Adds to (*len, acc) the plane's crossings of the triangles of ATL(e). */
+static void cut_atl(const mdc_mesh *m, const double *q, const mdc__skel *r, uint32_t e,
+                    const double *pv, const double *d, double *len, double *acc)
+{
+    for (uint32_t i = r->atl_off[e]; i < r->atl_off[e + 1]; ++i) {
+        const uint32_t *tv = m->tri + 3 * (size_t)r->atl[i];
+        double s3[3], pt[2][3];
+        int np2 = 0;
+        for (int k = 0; k < 3; ++k) {
+            const double *x = q + 3 * (size_t)tv[k];
+            s3[k] = (x[0] - pv[0]) * d[0] + (x[1] - pv[1]) * d[1] + (x[2] - pv[2]) * d[2];
+        }
+        for (int k = 0; k < 3 && np2 < 2; ++k) {
+            int k2 = (k + 1) % 3;
+            if ((s3[k] < 0.0) != (s3[k2] < 0.0)) {
+                const double *x = q + 3 * (size_t)tv[k], *y = q + 3 * (size_t)tv[k2];
+                double w = s3[k] / (s3[k] - s3[k2]);
+                for (int c = 0; c < 3; ++c) pt[np2][c] = x[c] + (y[c] - x[c]) * w;
+                ++np2;
+            }
+        }
+        if (np2 == 2) {
+            double dx = pt[1][0] - pt[0][0], dy = pt[1][1] - pt[0][1], dz = pt[1][2] - pt[0][2];
+            double l = sqrt(dx * dx + dy * dy + dz * dz);
+            *len += l;
+            for (int c = 0; c < 3; ++c) acc[c] += l * 0.5 * (pt[0][c] + pt[1][c]);
+        }
+    }
+}
+
+/* The squared distance from c of the farthest crossing point of the same
+ * triangles as cut_atl's, for the loop test of recentre. */
+static double farthest2(const mdc_mesh *m, const double *q, const mdc__skel *r,
+                        const uint32_t *inc2, uint32_t ninc, const uint32_t *oth,
+                        const uint32_t *sk1, const double *pv, const double *d, const double *c)
+{
+    double best = 0.0;
+    for (uint32_t j = 0; j < ninc; ++j) {
+        uint32_t e = inc2[j];
+        if (e >= r->nskel) e = sk1[oth[j]];
+        if (e == NONE) continue;
+        for (uint32_t i = r->atl_off[e]; i < r->atl_off[e + 1]; ++i) {
+            const uint32_t *tv = m->tri + 3 * (size_t)r->atl[i];
+            double s3[3];
+            for (int k = 0; k < 3; ++k) {
+                const double *x = q + 3 * (size_t)tv[k];
+                s3[k] = (x[0] - pv[0]) * d[0] + (x[1] - pv[1]) * d[1] + (x[2] - pv[2]) * d[2];
+            }
+            for (int k = 0; k < 3; ++k) {
+                int k2 = (k + 1) % 3;
+                if ((s3[k] < 0.0) != (s3[k2] < 0.0)) {
+                    const double *x = q + 3 * (size_t)tv[k], *y = q + 3 * (size_t)tv[k2];
+                    double w = s3[k] / (s3[k] - s3[k2]), dd = 0.0;
+                    for (int cc = 0; cc < 3; ++cc) {
+                        double p = x[cc] + (y[cc] - x[cc]) * w - c[cc];
+                        dd += p * p;
+                    }
+                    if (dd > best) best = dd;
+                }
+            }
+        }
+    }
+    return best;
+}
+
+/* Re-centres the skeleton vertices that lie on a tube. Midpoint contraction
+ * leaves a frozen vertex wherever the last collapses happened to put it,
+ * which can be off the tube's axis by a good part of the radius. For a
+ * vertex with two edges (skeletal or virtual), the plane through it across
+ * the local skeleton direction cuts the surface around it (the triangles of
+ * the ATLs of its skeletal edges, and of the skeletal edges at the far end
+ * of its virtual ones) in a loop around the tube: the loop's centre is where
+ * the axis passes; an end is treated alike with the plane across its only
+ * edge. Junctions keep their place, and so does a vertex whose cut is not a
+ * loop or whose loop centre lies farther than 1.5 radii away (the plane met
+ * something else). Positions only move; the graph is unchanged. */
+static int recentre(const mdc__alloc *al, const mdc_mesh *m, const double *q, mdc__skel *r)
+{
+    uint32_t *deg = (uint32_t *)mdc__calloc_array(al, r->nn ? r->nn : 1, sizeof(uint32_t));
+    uint32_t *inc = (uint32_t *)mdc__malloc_array(al, r->nn ? r->nn : 1, 2 * sizeof(uint32_t));
+    uint32_t *sk1 = (uint32_t *)mdc__malloc_array(al, r->nn ? r->nn : 1, sizeof(uint32_t));
+    double *np = (double *)mdc__malloc_array(al, r->nn ? r->nn : 1, 3 * sizeof(double));
+    if (!deg || !inc || !sk1 || !np) {
+        mdc__free(al, deg);
+        mdc__free(al, inc);
+        mdc__free(al, sk1);
+        mdc__free(al, np);
+        return 0;
+    }
+    memset(sk1, 0xff, (r->nn ? r->nn : 1) * sizeof(uint32_t));
+    for (size_t e = 0; e < r->ne; ++e)
+        for (int j = 0; j < 2; ++j) {
+            uint32_t v = r->ev[2 * e + (size_t)j];
+            if (deg[v] < 2) inc[2 * (size_t)v + deg[v]] = (uint32_t)e;
+            deg[v]++;
+            if (e < r->nskel && sk1[v] == NONE) sk1[v] = (uint32_t)e;
+        }
+    memcpy(np, r->npos, r->nn * 3 * sizeof(double));
+    for (size_t v = 0; v < r->nn; ++v) {
+        const double *pv = r->npos + 3 * v;
+        double d[3], len = 0.0, acc[3] = {0, 0, 0}, dl;
+        uint32_t oth[2], two[2];
+        if (deg[v] != 2 && deg[v] != 1) continue;
+        two[0] = inc[2 * v];
+        two[1] = deg[v] == 2 ? inc[2 * v + 1] : inc[2 * v];
+        for (int j = 0; j < 2; ++j) {
+            uint32_t e = two[j];
+            oth[j] = r->ev[2 * (size_t)e] == v ? r->ev[2 * (size_t)e + 1] : r->ev[2 * (size_t)e];
+        }
+        /* the local direction: between the two neighbours, or along the
+         * only edge of an end */
+        if (deg[v] == 2)
+            for (int k = 0; k < 3; ++k) d[k] = r->npos[3 * (size_t)oth[1] + k] - r->npos[3 * (size_t)oth[0] + k];
+        else
+            for (int k = 0; k < 3; ++k) d[k] = pv[k] - r->npos[3 * (size_t)oth[0] + k];
+        dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        if (!(dl > 0.0)) continue;
+        for (int k = 0; k < 3; ++k) d[k] /= dl;
+        for (int j = 0; j < (int)deg[v]; ++j) {
+            uint32_t e = two[j];
+            if (e < r->nskel) cut_atl(m, q, r, e, pv, d, &len, acc);
+            else if (sk1[oth[j]] != NONE) cut_atl(m, q, r, sk1[oth[j]], pv, d, &len, acc);
+        }
+        if (len > 0.0) {
+            double c[3], off2 = 0.0, radius = len / (2.0 * 3.14159265358979323846), far2 = 0.0;
+            for (int k = 0; k < 3; ++k) {
+                c[k] = acc[k] / len;
+                off2 += (c[k] - pv[k]) * (c[k] - pv[k]);
+            }
+            /* a loop around a tube has its points about len / 2 pi from its
+             * centre; an open cut of a sheet (the planar example of the
+             * paper) reaches len / 2 from it: only loops move the vertex */
+            far2 = farthest2(m, q, r, two, deg[v], oth, sk1, pv, d, c);
+            if (off2 <= 2.25 * radius * radius && far2 <= 4.0 * radius * radius)
+                memcpy(np + 3 * v, c, sizeof c);
+        }
+    }
+    memcpy(r->npos, np, r->nn * 3 * sizeof(double));
+    mdc__free(al, deg);
+    mdc__free(al, inc);
+    mdc__free(al, sk1);
+    mdc__free(al, np);
+    return 1;
+}
+
 mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *q,
                          const mdc__progress *progress, mdc__skel *out, mdc_diag *diag)
 {
@@ -906,6 +1051,7 @@ mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *
             if (r.tri_edge[t] != NONE) r.atl[fill[r.tri_edge[t]]++] = (uint32_t)t;
         mdc__free(al, fill);
     }
+    if (!recentre(al, m, q, &r)) goto fail;
     *out = r;
     (void)mdc__report(progress, MDC_STAGE_CONTRACT, 1.0);
     return MDC_OK;

@@ -1004,14 +1004,14 @@ static int sweep_branch(sstate *s, uint32_t b)
 
         /* 5. stop: the branch is done when its end is behind the plane, or
          * the sweep has covered far more than the branch's own surface.
-         * It then goes on for two radii of its typical cross-section, so
+         * It then goes on for four radii of its typical cross-section, so
          * that the profile shows what lies just past that point. */
         if (t_stop < 0.0) {
             double de[3] = {ep[0] - p[0], ep[1] - p[1], ep[2] - p[2]};
             if ((dot3(de, n) < 0.0 && t > 0.5 * br->length[b]) || s->visited_area > budget) {
                 double med = median_of(s, s->sf, s->ns);
                 double r = pp->measure == MDC_MEASURE_AREA ? sqrt(med / PI) : med / (2.0 * PI);
-                t_stop = t + 2.0 * r + 2.0 * s->median_edge;
+                t_stop = t + 4.0 * r + 2.0 * s->median_edge;
                 area_stop = 4.0 * s->visited_area + budget;
             }
         } else if (t >= t_stop || s->visited_area > area_stop) {

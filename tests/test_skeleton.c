@@ -295,10 +295,301 @@ TEST(deterministic)
     mdc_mesh_free(m);
 }
 
+
+/* ---- synthetic shapes and real meshes -------------------------------------- */
+
+static mdc_mesh *shape_mesh(const char *name, uint64_t faces, uint64_t seed, mdc_shape **keep)
+{
+    mdc_shape_params sp;
+    mdc_shape *sh = NULL;
+    mdc_mesh *m = NULL;
+    MDC_SHAPE_PARAMS_INIT(&sp);
+    sp.target_faces = faces;
+    sp.seed = seed;
+    if (mdc_shape_generate(name, &sp, &sh, NULL) != MDC_OK) return NULL;
+    if (mdc_mesh_create(sh->positions, MDC_FLOAT64, sh->vertex_count, 0, sh->triangles,
+                        sh->triangle_count, NULL, &m, NULL) != MDC_OK)
+        m = NULL;
+    if (keep) *keep = sh;
+    else mdc_shape_free(sh);
+    return m;
+}
+
+TEST(invariants_on_every_shape)
+{
+    for (size_t i = 0; i < mdc_shape_count(); ++i) {
+        mdc_shape_info si;
+        mdc_mesh *m;
+        mdc_decomp *d;
+        const char *why;
+        si.struct_size = sizeof si;
+        ASSERT_STATUS(mdc_shape_get_info(i, &si), MDC_OK);
+        m = shape_mesh(si.name, 3000, 7, NULL);
+        ASSERT_TRUE(m != NULL);
+        d = skeletonize(m);
+        ASSERT_TRUE(d != NULL);
+        why = check_invariants(m, d);
+        if (why) printf("  %s: %s\n", si.name, why);
+        ASSERT_TRUE(why == NULL);
+        mdc_decomp_free(d);
+        mdc_mesh_free(m);
+    }
+}
+
+TEST(invariants_on_bundled_meshes)
+{
+    static const char *files[] = {"cow.obj", "hand.obj", "elephant.obj", "cactus.obj", "fandisk.obj"};
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; ++i) {
+        char path[1024];
+        mdc_mesh *m = NULL;
+        mdc_decomp *d;
+        const char *why;
+        snprintf(path, sizeof path, "%s/%s", MDC_TEST_DATA_DIR, files[i]);
+        ASSERT_STATUS(mdc_mesh_read_file(path, MDC_FORMAT_AUTO, NULL, &m, NULL), MDC_OK);
+        d = skeletonize(m);
+        ASSERT_TRUE(d != NULL);
+        why = check_invariants(m, d);
+        if (why) printf("  %s: %s\n", files[i], why);
+        ASSERT_TRUE(why == NULL);
+        if (strcmp(files[i], "elephant.obj") == 0) {
+            /* genus 3: the skeleton graph has cycles, the tree has none */
+            size_t ne = mdc_skeleton_edge_count(d), tree = 0;
+            const uint8_t *tr = mdc_skeleton_tree_edges(d);
+            for (size_t e = 0; e < ne; ++e) tree += tr[e];
+            ASSERT_TRUE(tree < ne);
+            ASSERT_EQ(tree + 1, mdc_skeleton_vertex_count(d));
+        }
+        mdc_decomp_free(d);
+        mdc_mesh_free(m);
+    }
+}
+
+TEST(invariants_on_shared_meshes)
+{
+    static const char *files[] = {"psb_ant_81.obj", "psb_bird_244.obj", "psb_plier_201.obj",
+                                  "psb_table_141.obj", "teapot.obj", "rocker-arm.obj"};
+    int found = 0;
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; ++i) {
+        char path[1024];
+        mdc_mesh *m = NULL;
+        mdc_decomp *d;
+        const char *why;
+        FILE *f;
+        snprintf(path, sizeof path, "%s/data/meshes/%s", MDC_TEST_SHARED_DIR, files[i]);
+        f = fopen(path, "rb");
+        if (!f) continue;
+        fclose(f);
+        ++found;
+        ASSERT_STATUS(mdc_mesh_read_file(path, MDC_FORMAT_AUTO, NULL, &m, NULL), MDC_OK);
+        d = skeletonize(m);
+        ASSERT_TRUE(d != NULL);
+        why = check_invariants(m, d);
+        if (why) printf("  %s: %s\n", files[i], why);
+        ASSERT_TRUE(why == NULL);
+        mdc_decomp_free(d);
+        mdc_mesh_free(m);
+    }
+    if (!found) printf("  skip: %s/data/meshes not present\n", MDC_TEST_SHARED_DIR);
+}
+
+TEST(cylinder_skeleton_on_axis)
+{
+    /* capsule: radius 0.5 about the z axis, straight for z in [0, 2] (see
+     * docs/shapes.md). Away from the ends (a radius in from each), the
+     * skeleton (its vertices and points along its edges) stays within 15%
+     * of the radius from the axis, at several resolutions. */
+    static const uint64_t sizes[] = {3000, 10000, 30000};
+    const double r = 0.5;
+    for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; ++si) {
+        mdc_mesh *m = shape_mesh("capsule", sizes[si], 0, NULL);
+        mdc_decomp *d;
+        const double *p;
+        const uint32_t *ev;
+        size_t inner = 0, ne;
+        double worst = 0.0;
+        ASSERT_TRUE(m != NULL);
+        d = skeletonize(m);
+        ASSERT_TRUE(d != NULL);
+        p = mdc_skeleton_positions(d);
+        ev = mdc_skeleton_edges(d);
+        ne = mdc_skeleton_edge_count(d);
+        for (size_t e = 0; e < ne; ++e)
+            for (int k = 0; k <= 10; ++k) {
+                const double *a = p + 3 * (size_t)ev[2 * e], *b = p + 3 * (size_t)ev[2 * e + 1];
+                double w = k / 10.0, x = a[0] + (b[0] - a[0]) * w, y = a[1] + (b[1] - a[1]) * w;
+                double z = a[2] + (b[2] - a[2]) * w, off = sqrt(x * x + y * y);
+                if (z < r || z > 2.0 - r) continue;
+                ++inner;
+                if (off > worst) worst = off;
+            }
+        printf("  %llu faces: %zu skeleton points in the middle, at most %.4f (%.1f%% of r) off the axis\n",
+               (unsigned long long)sizes[si], inner, worst, 100.0 * worst / r);
+        ASSERT_TRUE(inner >= 1);
+        ASSERT_LE(worst, 0.15 * r);
+        mdc_decomp_free(d);
+        mdc_mesh_free(m);
+    }
+}
+
+/* Branches whose leaf lies out on an arm of a jack (ball radius 0.5, arms
+ * radius 0.14 reaching 1.25 from the centre). Returns how many there are;
+ * *spurious_area receives the ATL area of all the other branches as a
+ * fraction of the surface. */
+static int long_branches(const mdc_mesh *m, const mdc_decomp *d, double *spurious_area,
+                         const double *centre)
+{
+    size_t nb = mdc_decomp_branch_count(d);
+    const double *p = mdc_skeleton_positions(d);
+    double total = 0.0, spurious = 0.0;
+    int n = 0;
+    mdc_part_info pi;
+    pi.struct_size = sizeof pi;
+    mdc_mesh_get_part_info(m, 0, &pi);
+    total = pi.area;
+    for (size_t b = 0; b < nb; ++b) {
+        mdc_branch_info bi;
+        const double *x;
+        double dist;
+        bi.struct_size = sizeof bi;
+        mdc_decomp_get_branch(d, b, &bi);
+        x = p + 3 * (size_t)bi.leaf;
+        dist = sqrt((x[0] - centre[0]) * (x[0] - centre[0]) + (x[1] - centre[1]) * (x[1] - centre[1]) +
+                    (x[2] - centre[2]) * (x[2] - centre[2]));
+        if (dist > 0.5 + 2 * 0.14 && bi.length > 0.4) ++n;
+        else if (bi.twin == MDC_MESH_NONE) spurious += bi.weight;
+    }
+    *spurious_area = spurious / total;
+    return n;
+}
+
+TEST(jack_has_one_long_branch_per_arm)
+{
+    static const char *names[] = {"jack4", "jack6"};
+    static const int arms[] = {4, 6};
+    const double centre[3] = {0, 0, 0};
+    for (int k = 0; k < 2; ++k) {
+        double spurious;
+        mdc_mesh *m = shape_mesh(names[k], 10000, 0, NULL);
+        mdc_decomp *d;
+        int n;
+        ASSERT_TRUE(m != NULL);
+        d = skeletonize(m);
+        ASSERT_TRUE(d != NULL);
+        n = long_branches(m, d, &spurious, centre);
+        printf("  %s: %d long branches, spurious ATL area %.4f of the surface\n", names[k], n, spurious);
+        ASSERT_EQ(n, arms[k]);
+        /* what the other branches hold is a small part of the ball */
+        ASSERT_LE(spurious, 0.10);
+        mdc_decomp_free(d);
+        mdc_mesh_free(m);
+    }
+}
+
+TEST(long_branches_survive_rotation_and_renumbering)
+{
+    const double origin[3] = {0, 0, 0};
+    double spurious;
+    mdc_shape *sh = NULL;
+    mdc_mesh *m = shape_mesh("jack6", 10000, 0, &sh);
+    mdc_decomp *d;
+    int base;
+    ASSERT_TRUE(m != NULL);
+    d = skeletonize(m);
+    base = long_branches(m, d, &spurious, origin);
+    mdc_decomp_free(d);
+    mdc_mesh_free(m);
+    ASSERT_EQ(base, 6);
+    /* rotated and moved: the centre moves with the shape; find it as the
+     * mean of the vertices (the jack is symmetric) */
+    for (uint64_t seed = 1; seed <= 5; ++seed) {
+        mdc_shape *rs = NULL;
+        double c[3] = {0, 0, 0};
+        mdc_mesh *rm = shape_mesh("jack6", 10000, seed, &rs);
+        ASSERT_TRUE(rm != NULL);
+        for (size_t v = 0; v < rs->vertex_count; ++v)
+            for (int k = 0; k < 3; ++k) c[k] += rs->positions[3 * v + k] / (double)rs->vertex_count;
+        d = skeletonize(rm);
+        ASSERT_TRUE(d != NULL);
+        ASSERT_EQ(long_branches(rm, d, &spurious, c), base);
+        mdc_decomp_free(d);
+        mdc_mesh_free(rm);
+        mdc_shape_free(rs);
+    }
+    /* vertices renumbered by a fixed permutation, triangles reversed */
+    {
+        size_t nv = sh->vertex_count, nf = sh->triangle_count;
+        uint32_t *perm = (uint32_t *)malloc(nv * sizeof(uint32_t));
+        double *pos = (double *)malloc(nv * 3 * sizeof(double));
+        uint32_t *tri = (uint32_t *)malloc(nf * 3 * sizeof(uint32_t));
+        uint64_t x = 88172645463325252ULL;
+        mdc_mesh *pm = NULL;
+        for (size_t i = 0; i < nv; ++i) perm[i] = (uint32_t)i;
+        for (size_t i = nv; i-- > 1;) {
+            size_t j;
+            uint32_t t;
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            j = (size_t)(x % (i + 1));
+            t = perm[i];
+            perm[i] = perm[j];
+            perm[j] = t;
+        }
+        for (size_t i = 0; i < nv; ++i) memcpy(pos + 3 * perm[i], sh->positions + 3 * i, 3 * sizeof(double));
+        for (size_t f = 0; f < nf; ++f)
+            for (int k = 0; k < 3; ++k) tri[3 * (nf - 1 - f) + k] = perm[sh->triangles[3 * f + k]];
+        ASSERT_STATUS(mdc_mesh_create(pos, MDC_FLOAT64, nv, 0, tri, nf, NULL, &pm, NULL), MDC_OK);
+        d = skeletonize(pm);
+        ASSERT_TRUE(d != NULL);
+        ASSERT_EQ(long_branches(pm, d, &spurious, origin), base);
+        mdc_decomp_free(d);
+        mdc_mesh_free(pm);
+        free(perm);
+        free(pos);
+        free(tri);
+    }
+    mdc_shape_free(sh);
+}
+
+TEST(allocation_failure_loop)
+{
+    mdc_mesh *m = shape_mesh("y", 800, 0, NULL);
+    long n;
+    ASSERT_TRUE(m != NULL);
+    for (n = 0;; ++n) {
+        test_alloc ta;
+        mdc_allocator a = test_alloc_make(&ta, n);
+        mdc_decomp_params dp;
+        mdc_decomp *d = NULL;
+        mdc_status st;
+        MDC_DECOMP_PARAMS_INIT(&dp);
+        dp.allocator = &a;
+        dp.last_stage = MDC_STAGE_BRANCHES;
+        st = mdc_decompose(m, &dp, &d, NULL);
+        if (st == MDC_OK) {
+            mdc_decomp_free(d);
+            ASSERT_EQ(ta.live, 0);
+            break;
+        }
+        ASSERT_STATUS(st, MDC_ERROR_OUT_OF_MEMORY);
+        ASSERT_TRUE(d == NULL);
+        ASSERT_EQ(ta.live, 0);
+    }
+    printf("  %ld allocations\n", n);
+    mdc_mesh_free(m);
+}
+
 int main(void)
 {
     RUN(appendix_a);
     RUN(invariants_on_appendix_and_cube);
     RUN(deterministic);
+    RUN(invariants_on_every_shape);
+    RUN(invariants_on_bundled_meshes);
+    RUN(invariants_on_shared_meshes);
+    RUN(cylinder_skeleton_on_axis);
+    RUN(jack_has_one_long_branch_per_arm);
+    RUN(long_branches_survive_rotation_and_renumbering);
+    RUN(allocation_failure_loop);
     return TEST_FINISH();
 }
