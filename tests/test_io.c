@@ -625,7 +625,7 @@ TEST(missing_and_unreadable_files)
 
 TEST(shared_hostile_files_match_their_manifest)
 {
-    char path[1024], line[4096];
+    char path[8192], line[4096];
     FILE *f;
     int rows = 0, bad = 0;
     snprintf(path, sizeof path, "%s/data/hostile/MANIFEST.tsv", MDC_TEST_SHARED_DIR);
