@@ -92,6 +92,7 @@ mdc_add_test(skeleton)
 
 # ---- segmentation metrics ----
 mdc_add_test(metrics)
+add_subdirectory(quality)
 
 # ---- pictures ----
 mdc_add_test(png)
