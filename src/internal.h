@@ -75,7 +75,8 @@ mdc_status mdc__fail(mdc_diag *diag, mdc_status status, uint64_t line,
                      uint64_t offset, uint64_t face, const char *fmt, ...)
     MDC__PRINTF(6, 7);
 mdc_status mdc__vfail(mdc_diag *diag, mdc_status status, uint64_t line,
-                      uint64_t offset, uint64_t face, const char *fmt, va_list ap);
+                      uint64_t offset, uint64_t face, const char *fmt, va_list ap)
+    MDC__PRINTF(6, 0);
 /* Shorthand for errors without a position. */
 #define mdc__fail_simple(diag, status, ...) \
     mdc__fail((diag), (status), MDC_DIAG_NONE, MDC_DIAG_NONE, MDC_DIAG_NONE, __VA_ARGS__)
