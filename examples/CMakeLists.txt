@@ -19,3 +19,6 @@ if(MDC_LIBM)
   target_link_libraries(mdc_examples_support PUBLIC m)
 endif()
 mdc_add_example(meshinfo)
+
+# meshinfo --render draws through the support library.
+target_link_libraries(meshinfo PRIVATE mdc_examples_support)

@@ -1,6 +1,7 @@
 /* meshinfo: what a mesh file holds and what the cleanup made of it.
  *
  *   meshinfo [--json] [--no-cleanup] FILE...
+ *   meshinfo --render OUT.png [--view AZ,EL] [--size WxH] [--views N] FILE
  *
  * For each file: its format, the vertices and faces as read and after
  * cleanup, what the cleanup did, boundary and non-manifold counts,
@@ -10,10 +11,12 @@
  * --json prints one JSON object per file per line instead. A file that
  * cannot be read gives one line on stderr, naming the file, the position
  * and the reason, and the exit status is 1 (2 for a bad command line).
+ * --render also draws the mesh, plain, to a PNG file.
  *
  * It uses only the public API and links the shared library, as an
  * application would. */
 #include "meshdecomp/meshdecomp.h"
+#include "picture.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,9 +27,11 @@
 typedef struct options {
     int json;
     int no_cleanup;
+    const char *render;
+    mdx_render_options view;
 } options;
 
-enum { OPT_JSON, OPT_NO_CLEANUP, OPT_HELP };
+enum { OPT_JSON, OPT_NO_CLEANUP, OPT_RENDER, OPT_VIEW, OPT_SIZE, OPT_VIEWS, OPT_HELP };
 
 /* One row per option; an option that takes a value sets `value` and gets
  * the next argument. New options add a row and a case in apply_option. */
@@ -40,6 +45,10 @@ typedef struct option_row {
 static const option_row option_table[] = {
     {"--json", NULL, OPT_JSON, "print one JSON object per file per line"},
     {"--no-cleanup", NULL, OPT_NO_CLEANUP, "keep the triangles exactly as read (no welding, no dropping)"},
+    {"--render", "OUT.png", OPT_RENDER, "draw the mesh (one FILE only) to a PNG file"},
+    {"--view", "AZ,EL", OPT_VIEW, "camera azimuth and elevation in degrees (default: three-quarter)"},
+    {"--size", "WxH", OPT_SIZE, "picture size in pixels (default 1024x768)"},
+    {"--views", "N", OPT_VIEWS, "N views around the mesh in a grid, 1 to 16"},
     {"--help", NULL, OPT_HELP, "print this help"},
 };
 #define OPTION_COUNT (sizeof option_table / sizeof option_table[0])
@@ -59,16 +68,33 @@ static void usage(FILE *to)
 /* Returns 0, or 2 for a bad command line (after saying why). */
 static int apply_option(options *o, const option_row *row, const char *value)
 {
-    (void)value;
+    unsigned long n;
+    char *end;
     switch (row->id) {
     case OPT_JSON: o->json = 1; break;
     case OPT_NO_CLEANUP: o->no_cleanup = 1; break;
+    case OPT_RENDER: o->render = value; break;
+    case OPT_VIEW:
+        if (mdx_parse_view(value, &o->view.azimuth, &o->view.elevation)) goto bad;
+        o->view.have_view = 1;
+        break;
+    case OPT_SIZE:
+        if (mdx_parse_size(value, &o->view.width, &o->view.height)) goto bad;
+        break;
+    case OPT_VIEWS:
+        n = strtoul(value, &end, 10);
+        if (value[0] < '0' || value[0] > '9' || *end || n < 1 || n > 16) goto bad;
+        o->view.views = (uint32_t)n;
+        break;
     case OPT_HELP:
         usage(stdout);
         exit(0);
     default: break;
     }
     return 0;
+bad:
+    fprintf(stderr, "meshinfo: %s: bad value '%s' (try --help)\n", row->name, value);
+    return 2;
 }
 
 /* Moves the file names to the front of argv; returns their count, or -1
@@ -250,8 +276,13 @@ int main(int argc, char **argv)
     mdc_mesh_params p;
     int files, failed = 0;
     memset(&o, 0, sizeof o);
+    mdx_render_options_init(&o.view);
     files = parse_args(argc, argv, &o);
     if (files < 0) return 2;
+    if (o.render && files != 1) {
+        fprintf(stderr, "meshinfo: --render draws one FILE, got %d\n", files);
+        return 2;
+    }
     if (files == 0) {
         usage(stderr);
         return 2;
@@ -282,6 +313,13 @@ int main(int argc, char **argv)
         if (mdc_mesh_get_stats(m, &s) == MDC_OK) {
             if (o.json) print_json(argv[i], m, &s);
             else print_text(argv[i], m, &s);
+        }
+        if (o.render) {
+            char err[256];
+            if (mdx_render_mesh_png(o.render, m, NULL, 0, NULL, 0, NULL, NULL, 0, &o.view, err, sizeof err)) {
+                fprintf(stderr, "meshinfo: %s\n", err);
+                failed = 1;
+            }
         }
         mdc_mesh_free(m);
         fflush(stdout);
