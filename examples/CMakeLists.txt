@@ -22,3 +22,13 @@ mdc_add_example(meshinfo)
 
 # meshinfo --render draws through the support library.
 target_link_libraries(meshinfo PRIVATE mdc_examples_support)
+
+# The decomposer program. Its target cannot be called meshdecomp, which is
+# the library's; the program it builds is.
+add_executable(meshdecomp_cli meshdecomp.c)
+set_target_properties(meshdecomp_cli PROPERTIES OUTPUT_NAME meshdecomp)
+target_compile_options(meshdecomp_cli PRIVATE ${MDC_WARNINGS})
+target_link_libraries(meshdecomp_cli PRIVATE meshdecomp mdc_examples_support)
+if(MDC_LIBM)
+  target_link_libraries(meshdecomp_cli PRIVATE m)
+endif()
