@@ -110,3 +110,16 @@ if(TARGET mdc_examples_support)
   add_test(NAME plot_xmllint COMMAND test_plot --xmllint "${MDC_XMLLINT}")
   set_tests_properties(plot_xmllint PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 endif()
+
+# ---- the decomposer program ----
+# meshdecomp on bundled meshes with every output option, and on bad input;
+# each output is checked by CMake alone (check_meshdecomp.cmake says what).
+if(TARGET meshdecomp_cli AND TARGET meshinfo)
+  find_program(MDC_XMLLINT xmllint)
+  add_test(NAME meshdecomp_program COMMAND ${CMAKE_COMMAND}
+    -DMESHDECOMP=$<TARGET_FILE:meshdecomp_cli> -DMESHINFO=$<TARGET_FILE:meshinfo>
+    -DDATA=${PROJECT_SOURCE_DIR}/data -DWORK=${CMAKE_CURRENT_BINARY_DIR}/meshdecomp_program
+    -DXMLLINT=${MDC_XMLLINT}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_meshdecomp.cmake)
+  set_tests_properties(meshdecomp_program PROPERTIES TIMEOUT 120)
+endif()
