@@ -67,13 +67,15 @@ mdc_add_test(io)
 # Hostile inputs (issue 7): meshinfo --json on every file of our manifest
 # and of the shared one, each checked against its expected outcome. Once
 # the decomposer's command-line program exists (target meshdecomp_cli), it
-# also runs on the files that must decompose, with MDC_HOSTILE_DECOMP_ARGS
-# (@FILE@ stands for the file).
-set(MDC_HOSTILE_DECOMP_ARGS "@FILE@" CACHE STRING "Arguments of meshdecomp_cli in the hostile tests")
+# also runs on every mesh file, with MDC_HOSTILE_DECOMP_ARGS (@FILE@ stands
+# for the file, @SEG@ for a .seg whose labels are then counted).
+set(MDC_HOSTILE_DECOMP_ARGS "--quiet;--seg;@SEG@;@FILE@" CACHE STRING "Arguments of meshdecomp_cli in the hostile tests")
 if(TARGET meshinfo)
   set(_mdc_decomp "")
   if(TARGET meshdecomp_cli)
-    set(_mdc_decomp "-DDECOMP=$<TARGET_FILE:meshdecomp_cli>" "-DDECOMP_ARGS=${MDC_HOSTILE_DECOMP_ARGS}")
+    # $<SEMICOLON> keeps the list one argument of the command line
+    string(REPLACE ";" "$<SEMICOLON>" _mdc_decomp_args "${MDC_HOSTILE_DECOMP_ARGS}")
+    set(_mdc_decomp "-DDECOMP=$<TARGET_FILE:meshdecomp_cli>" "-DDECOMP_ARGS=${_mdc_decomp_args}")
   endif()
   add_test(NAME hostile COMMAND ${CMAKE_COMMAND} -DMESHINFO=$<TARGET_FILE:meshinfo>
     -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/hostile ${_mdc_decomp}

@@ -3,12 +3,15 @@
 #   must-reject-with-error        exit status 1, exactly one line on stderr
 #                                 naming the file, nothing on stdout
 #   load-ok-with-fixups           exit 0, "input_faces" equal to the manifest
-#   must-decompose-without-crash  exit 0; and, when DECOMP is given, that
-#                                 program exits 0 on the file too
+#   must-decompose-without-crash  exit 0
+# When DECOMP (the decomposer's program) is given, it runs on every mesh
+# file too (not on .seg files): on a file to reject it must exit nonzero
+# with exactly one line on stderr naming the file, on the others exit 0;
+# when DECOMP_ARGS holds @SEG@, that .seg must hold one label per input face.
 # Any sanitizer report on stderr fails the file, whatever it expects.
 #
 #   cmake -DMESHINFO=path -DDIR=dir [-DMANIFEST=file] [-DDECOMP=path]
-#         [-DDECOMP_ARGS="arg;@FILE@;arg"] -P run_hostile.cmake
+#         [-DDECOMP_ARGS="arg;@SEG@;@FILE@"] -P run_hostile.cmake
 #
 # DIR without a MANIFEST.tsv prints "skip" and passes, so that a checkout
 # without ../shared still passes. DECOMP_ARGS defaults to "@FILE@".
@@ -26,6 +29,10 @@ endif()
 if(NOT DECOMP_ARGS)
   set(DECOMP_ARGS "@FILE@")
 endif()
+# one folder per manifest, so that tests of two folders can run at once
+string(MD5 _dir_tag "${DIR}")
+string(SUBSTRING "${_dir_tag}" 0 8 _dir_tag)
+set(_seg_dir "${CMAKE_CURRENT_BINARY_DIR}/hostile_decomp_${_dir_tag}")
 
 set(_sanitizer_words "AddressSanitizer" "LeakSanitizer" "UndefinedBehaviorSanitizer"
     "runtime error:" "MemorySanitizer" "ThreadSanitizer")
@@ -87,18 +94,43 @@ foreach(_row IN LISTS _rows)
         set(_why "no input_faces in: ${_out}")
       elseif(_expected STREQUAL "load-ok-with-fixups" AND NOT CMAKE_MATCH_1 STREQUAL _faces)
         set(_why "input_faces ${CMAKE_MATCH_1}, manifest says ${_faces}")
-      elseif(_expected STREQUAL "must-decompose-without-crash" AND DECOMP)
-        string(REPLACE "@FILE@" "${_path}" _args "${DECOMP_ARGS}")
-        execute_process(COMMAND "${DECOMP}" ${_args}
-          RESULT_VARIABLE _drc OUTPUT_VARIABLE _dout ERROR_VARIABLE _derr TIMEOUT 300)
-        _has_sanitizer_report("${_derr}" _dsan)
-        if(_dsan OR NOT _drc STREQUAL "0")
-          string(STRIP "${_derr}" _derr)
-          set(_why "${DECOMP} exit ${_drc}: ${_derr}")
-        endif()
       endif()
+      set(_read_faces "${CMAKE_MATCH_1}")
     else()
       set(_why "unknown expectation '${_expected}'")
+    endif()
+  endif()
+  if(_why STREQUAL "" AND DECOMP AND NOT _file MATCHES "[.]seg$")
+    set(_seg "${_seg_dir}/${_file}.seg")
+    file(REMOVE "${_seg}")
+    file(MAKE_DIRECTORY "${_seg_dir}")
+    string(REPLACE "@FILE@" "${_path}" _args "${DECOMP_ARGS}")
+    string(REPLACE "@SEG@" "${_seg}" _args "${_args}")
+    execute_process(COMMAND "${DECOMP}" ${_args}
+      RESULT_VARIABLE _drc OUTPUT_VARIABLE _dout ERROR_VARIABLE _derr TIMEOUT 300)
+    _has_sanitizer_report("${_derr}" _dsan)
+    string(STRIP "${_derr}" _derr)
+    string(FIND "${_derr}" "\n" _dnl)
+    string(FIND "${_derr}" "${_file}" _dnamed)
+    if(_dsan)
+      set(_why "${DECOMP}: sanitizer report: ${_derr}")
+    elseif(_expected STREQUAL "must-reject-with-error")
+      if(_drc STREQUAL "0")
+        set(_why "${DECOMP} exit 0, want nonzero")
+      elseif(_derr STREQUAL "" OR NOT _dnl EQUAL -1 OR _dnamed EQUAL -1)
+        set(_why "${DECOMP}: want one line on stderr naming the file, got: ${_derr}")
+      endif()
+    elseif(NOT _drc STREQUAL "0")
+      set(_why "${DECOMP} exit ${_drc}: ${_derr}")
+    elseif(DECOMP_ARGS MATCHES "@SEG@")
+      # one label per input face: the count of lines of digits
+      file(READ "${_seg}" _labels)
+      string(REGEX REPLACE "[0-9]+\n" "" _rest "${_labels}")
+      string(REGEX REPLACE "[^\n]" "" _lines "${_labels}")
+      string(LENGTH "${_lines}" _nlabels)
+      if(NOT _rest STREQUAL "" OR NOT _nlabels STREQUAL _read_faces)
+        set(_why "${DECOMP}: ${_nlabels} labels in the .seg for ${_read_faces} input faces")
+      endif()
     endif()
   endif()
   if(NOT _why STREQUAL "")
