@@ -162,8 +162,19 @@ static int weld(const mdc__alloc *al, const double *q, size_t nv, const unsigned
         /* Cells of 4 * tol: a point within tol of another lies in the same
          * cell or in a neighbour on a side where it is within tol of the
          * border, so most points probe one cell. The table maps a cell to
-         * the first representative in it; next[] chains the others. */
-        const double h = 4.0 * tol, tol2 = tol * tol;
+         * the first representative in it (next[] chains the others); each
+         * slot keeps the top bits of the cell's hash beside the vertex, so
+         * a probe rarely has to look at the vertex itself. */
+        const double h = 4.0 * tol, inv = 1.0 / h, tol2 = tol * tol;
+        uint64_t *slot;
+        mdc__free(al, t.slot);
+        t.slot = NULL;
+        slot = (uint64_t *)mdc__malloc_array(al, t.mask + 1, sizeof(uint64_t));
+        if (!slot) {
+            mdc__free(al, next);
+            return 0;
+        }
+        memset(slot, 0xff, (t.mask + 1) * sizeof(uint64_t));
         for (size_t i = 0; i < nv; ++i) {
             const double *p = q + 3 * i;
             cellkey base;
@@ -173,8 +184,7 @@ static int weld(const mdc__alloc *al, const double *q, size_t nv, const unsigned
             next[i] = NONE;
             if (!used[i]) continue;
             for (int k = 0; k < 3; ++k) {
-                double f = floor((p[k] + 2.0) / h);
-                double frac = (p[k] + 2.0) / h - f;
+                double x = (p[k] + 2.0) * inv, f = floor(x), frac = x - f;
                 base.c[k] = (int64_t)f;
                 lo[k] = frac < 0.25 ? -1 : 0;
                 hi[k] = frac > 0.75 ? 1 : 0;
@@ -183,24 +193,28 @@ static int weld(const mdc__alloc *al, const double *q, size_t nv, const unsigned
                 for (int dy = lo[1]; dy <= hi[1]; ++dy)
                     for (int dz = lo[2]; dz <= hi[2]; ++dz) {
                         cellkey k = {{base.c[0] + dx, base.c[1] + dy, base.c[2] + dz}};
-                        size_t s = (size_t)cell_hash(&k) & t.mask;
+                        uint64_t hk = cell_hash(&k);
+                        size_t sidx = (size_t)hk & t.mask;
                         for (;;) {
-                            uint32_t r = t.slot[s];
+                            uint64_t e = slot[sidx];
+                            uint32_t r = (uint32_t)e;
                             const double *pr;
                             int same = 1;
-                            if (r == NONE) break;
-                            pr = q + 3 * r;
-                            for (int a = 0; a < 3; ++a)
-                                if ((int64_t)floor((pr[a] + 2.0) / h) != k.c[a]) same = 0;
-                            if (same) {
-                                for (uint32_t c = r; c != NONE; c = next[c]) {
-                                    const double *pc = q + 3 * c;
-                                    double d0 = pc[0] - p[0], d1 = pc[1] - p[1], d2 = pc[2] - p[2];
-                                    if (d0 * d0 + d1 * d1 + d2 * d2 <= tol2 && c < best) best = c;
+                            if (e == UINT64_MAX) break;
+                            if ((e >> 32) == (hk >> 32)) {
+                                pr = q + 3 * (size_t)r;
+                                for (int a2 = 0; a2 < 3; ++a2)
+                                    if ((int64_t)floor((pr[a2] + 2.0) * inv) != k.c[a2]) same = 0;
+                                if (same) {
+                                    for (uint32_t c = r; c != NONE; c = next[c]) {
+                                        const double *pc = q + 3 * (size_t)c;
+                                        double d0 = pc[0] - p[0], d1 = pc[1] - p[1], d2 = pc[2] - p[2];
+                                        if (d0 * d0 + d1 * d1 + d2 * d2 <= tol2 && c < best) best = c;
+                                    }
+                                    break;
                                 }
-                                break;
                             }
-                            s = (s + 1) & t.mask;
+                            sidx = (sidx + 1) & t.mask;
                         }
                     }
             if (best != NONE) {
@@ -208,30 +222,34 @@ static int weld(const mdc__alloc *al, const double *q, size_t nv, const unsigned
                 continue;
             }
             {
-                /* a new representative: insert into its own cell */
-                size_t s = (size_t)cell_hash(&base) & t.mask;
+                /* a new representative: into its own cell's chain, which
+                 * stays in increasing order */
+                uint64_t hk = cell_hash(&base);
+                size_t sidx = (size_t)hk & t.mask;
                 for (;;) {
-                    uint32_t r = t.slot[s];
-                    const double *pr;
+                    uint64_t e = slot[sidx];
+                    uint32_t r = (uint32_t)e;
                     int same = 1;
-                    if (r == NONE) {
-                        t.slot[s] = (uint32_t)i;
+                    if (e == UINT64_MAX) {
+                        slot[sidx] = (hk & 0xffffffff00000000ULL) | (uint32_t)i;
                         break;
                     }
-                    pr = q + 3 * r;
-                    for (int a = 0; a < 3; ++a)
-                        if ((int64_t)floor((pr[a] + 2.0) / h) != base.c[a]) same = 0;
-                    if (same) {
-                        /* append to keep the chain in increasing order */
-                        uint32_t c = r;
-                        while (next[c] != NONE) c = next[c];
-                        next[c] = (uint32_t)i;
-                        break;
+                    if ((e >> 32) == (hk >> 32)) {
+                        const double *pr = q + 3 * (size_t)r;
+                        for (int a2 = 0; a2 < 3; ++a2)
+                            if ((int64_t)floor((pr[a2] + 2.0) * inv) != base.c[a2]) same = 0;
+                        if (same) {
+                            uint32_t c = r;
+                            while (next[c] != NONE) c = next[c];
+                            next[c] = (uint32_t)i;
+                            break;
+                        }
                     }
-                    s = (s + 1) & t.mask;
+                    sidx = (sidx + 1) & t.mask;
                 }
             }
         }
+        mdc__free(al, slot);
     }
     mdc__free(al, t.slot);
     mdc__free(al, next);
@@ -303,267 +321,337 @@ static double tri_area(const double *pos, const uint32_t *t)
     return 0.5 * sqrt(x * x + y * y + z * z);
 }
 
-/* Edge table, vertex -> triangle lists, statistics, parts. */
+/* ---- adjacency ----------------------------------------------------------- */
+
+/* One neighbour entry of a vertex: the other end w of one of its
+ * triangles' edges at it. */
+typedef struct nbr {
+    uint32_t w;
+    uint32_t t;     /* triangle */
+    uint32_t li;    /* index of t in the vertex's triangle list */
+    uint32_t ek;    /* edge index in t (0..2) << 1 | 1 when t runs v -> w */
+} nbr;
+
+static int nbr_less(const nbr *a, const nbr *b)
+{
+    if (a->w != b->w) return a->w < b->w;
+    if (a->t != b->t) return a->t < b->t;
+    return a->ek < b->ek;
+}
+
+/* Sorts a vertex's neighbour entries: insertion sort for the usual handful,
+ * heap sort beyond (a hub vertex of a pathological mesh must not go
+ * quadratic; heap sort needs no scratch and no recursion). */
+static void nbr_sort(nbr *a, size_t n)
+{
+    if (n <= 24) {
+        for (size_t i = 1; i < n; ++i) {
+            nbr x = a[i];
+            size_t j = i;
+            while (j > 0 && nbr_less(&x, &a[j - 1])) {
+                a[j] = a[j - 1];
+                --j;
+            }
+            a[j] = x;
+        }
+        return;
+    }
+    for (size_t start = n / 2; start-- > 0;) {
+        size_t r = start;
+        for (;;) {
+            size_t c = 2 * r + 1;
+            nbr x;
+            if (c >= n) break;
+            if (c + 1 < n && nbr_less(&a[c], &a[c + 1])) ++c;
+            if (!nbr_less(&a[r], &a[c])) break;
+            x = a[r];
+            a[r] = a[c];
+            a[c] = x;
+            r = c;
+        }
+    }
+    for (size_t end = n; end-- > 1;) {
+        nbr x = a[0];
+        size_t r = 0;
+        a[0] = a[end];
+        a[end] = x;
+        for (;;) {
+            size_t c = 2 * r + 1;
+            if (c >= end) break;
+            if (c + 1 < end && nbr_less(&a[c], &a[c + 1])) ++c;
+            if (!nbr_less(&a[r], &a[c])) break;
+            x = a[r];
+            a[r] = a[c];
+            a[c] = x;
+            r = c;
+        }
+    }
+}
+
+/* Union-find over triangles that also tracks, for each triangle, whether
+ * its orientation must flip relative to its root's to agree with it. */
+static uint32_t pf_find(uint32_t *par, uint8_t *pty, uint32_t x, uint8_t *px)
+{
+    uint32_t r = x, y = x;
+    uint8_t p = 0, acc;
+    while (par[r] != r) {
+        p ^= pty[r];
+        r = par[r];
+    }
+    acc = p;
+    while (par[y] != y) {
+        uint32_t nx = par[y];
+        uint8_t py = pty[y];
+        par[y] = r;
+        pty[y] = acc;
+        acc ^= py;
+        y = nx;
+    }
+    *px = p;
+    return r;
+}
+
+/* Joins triangles a and b with relative flip `rel`; returns 0 when that
+ * contradicts what is known (the part cannot be oriented). */
+static int pf_union(uint32_t *par, uint8_t *pty, uint32_t a, uint32_t b, uint8_t rel)
+{
+    uint8_t pa, pb;
+    uint32_t ra = pf_find(par, pty, a, &pa), rb = pf_find(par, pty, b, &pb);
+    if (ra == rb) return (pa ^ pb) == rel;
+    if (ra < rb) {
+        par[rb] = ra;
+        pty[rb] = (uint8_t)(pa ^ pb ^ rel);
+    } else {
+        par[ra] = rb;
+        pty[ra] = (uint8_t)(pa ^ pb ^ rel);
+    }
+    return 1;
+}
+
+/* Edges, edge -> triangles, statistics, pinched vertices, orientability and
+ * parts in one pass over the vertices: each vertex's neighbour entries are
+ * gathered from its own triangle list and sorted, which gives in one go the
+ * edges it is the smaller end of (numbered by smaller end, then larger), the
+ * fans around it, and the orientation relation across each manifold edge.
+ * Every access but the per-vertex gather is sequential. */
 static mdc_status build_adjacency(mdc_mesh *m, mdc_diag *diag)
 {
     const mdc__alloc *al = &m->alloc;
     const size_t nf = m->nf, nv = m->nv;
-    idtable t;
-    size_t ne = 0, cap_e;
-    uint32_t *parent = NULL;
-    uint32_t *cnt = NULL;
-    unsigned char *fans = NULL;
+    size_t ne = 0, cap_e, maxdeg = 0;
+    uint32_t *vpar = NULL, *fpar = NULL, *fill = NULL, *ecnt = NULL, *lpar = NULL, *pnum = NULL;
+    uint8_t *fpty = NULL, *fbad = NULL;
+    nbr *nb = NULL;
     mdc_status st = MDC_ERROR_OUT_OF_MEMORY;
 
-    /* edges, numbered by first use */
-    cap_e = nf < 8 ? 24 : nf * 2;
-    m->face_edge = (uint32_t *)mdc__malloc_array(al, nf, 3 * sizeof(uint32_t));
-    m->edge_v = (uint32_t *)mdc__malloc_array(al, cap_e, 2 * sizeof(uint32_t));
-    if (!m->face_edge || !m->edge_v || !idtable_init(al, &t, cap_e)) goto done;
+    /* vertex -> triangles, by counting (triangles in increasing order) */
+    m->vert_face_off = (uint32_t *)mdc__calloc_array(al, nv + 1, sizeof(uint32_t));
+    m->vert_face = (uint32_t *)mdc__malloc_array(al, nf ? nf : 1, 3 * sizeof(uint32_t));
+    m->face_edge = (uint32_t *)mdc__malloc_array(al, nf ? nf : 1, 3 * sizeof(uint32_t));
+    fill = (uint32_t *)mdc__malloc_array(al, nv + 1, sizeof(uint32_t));
+    if (!m->vert_face_off || !m->vert_face || !m->face_edge || !fill) goto done;
+    for (size_t i = 0; i < 3 * nf; ++i) m->vert_face_off[m->tri[i] + 1]++;
+    for (size_t v = 0; v < nv; ++v) {
+        size_t d = m->vert_face_off[v + 1];
+        if (d > maxdeg) maxdeg = d;
+        m->vert_face_off[v + 1] += m->vert_face_off[v];
+    }
+    memcpy(fill, m->vert_face_off, nv * sizeof(uint32_t));
     for (size_t f = 0; f < nf; ++f)
         for (int k = 0; k < 3; ++k) {
-            uint32_t a = m->tri[3 * f + k], b = m->tri[3 * f + (k + 1) % 3], x;
-            size_t h;
-            if (a > b) { x = a; a = b; b = x; }
-            h = (size_t)mdc__hash64(((uint64_t)a << 32) | b) & t.mask;
-            for (;;) {
-                uint32_t e = t.slot[h];
-                if (e == NONE) {
-                    if (ne == cap_e) {
-                        /* more edges than 2 per triangle: grow both */
-                        size_t nc = cap_e * 2;
-                        uint32_t *nv2 = (uint32_t *)mdc__realloc_array(al, m->edge_v, nc, 2 * sizeof(uint32_t));
-                        idtable t2;
-                        if (!nv2) goto done_t;
-                        m->edge_v = nv2;
-                        if (!idtable_init(al, &t2, nc)) goto done_t;
-                        for (size_t i = 0; i < ne; ++i) {
-                            size_t h2 = (size_t)mdc__hash64(((uint64_t)m->edge_v[2 * i] << 32) |
-                                                            m->edge_v[2 * i + 1]) & t2.mask;
-                            while (t2.slot[h2] != NONE) h2 = (h2 + 1) & t2.mask;
-                            t2.slot[h2] = (uint32_t)i;
-                        }
-                        mdc__free(al, t.slot);
-                        t = t2;
-                        cap_e = nc;
-                        h = (size_t)mdc__hash64(((uint64_t)a << 32) | b) & t.mask;
-                        while (t.slot[h] != NONE) h = (h + 1) & t.mask;
-                    }
-                    t.slot[h] = (uint32_t)ne;
-                    m->edge_v[2 * ne] = a;
-                    m->edge_v[2 * ne + 1] = b;
-                    m->face_edge[3 * f + k] = (uint32_t)ne;
-                    ++ne;
-                    break;
-                }
-                if (m->edge_v[2 * e] == a && m->edge_v[2 * e + 1] == b) {
-                    m->face_edge[3 * f + k] = e;
-                    break;
-                }
-                h = (h + 1) & t.mask;
+            uint32_t v = m->tri[3 * f + (size_t)k];
+            /* a triangle with a repeated vertex is listed once per vertex */
+            if ((k == 1 && v == m->tri[3 * f]) || (k == 2 && (v == m->tri[3 * f] || v == m->tri[3 * f + 1])))
+                continue;
+            m->vert_face[fill[v]++] = (uint32_t)f;
+        }
+    /* close the gaps left by repeated vertices */
+    {
+        size_t w = 0;
+        for (size_t v = 0; v < nv; ++v) {
+            size_t b = m->vert_face_off[v], e = fill[v];
+            m->vert_face_off[v] = (uint32_t)w;
+            for (size_t i = b; i < e; ++i) m->vert_face[w++] = m->vert_face[i];
+        }
+        m->vert_face_off[nv] = (uint32_t)w;
+    }
+    mdc__free(al, fill);
+    fill = NULL;
+
+    cap_e = nf + nf / 2 + 16;
+    m->edge_v = (uint32_t *)mdc__malloc_array(al, cap_e, 2 * sizeof(uint32_t));
+    ecnt = (uint32_t *)mdc__malloc_array(al, cap_e, sizeof(uint32_t));
+    nb = (nbr *)mdc__malloc_array(al, 2 * maxdeg + 2, sizeof(nbr));
+    lpar = (uint32_t *)mdc__malloc_array(al, maxdeg + 1, sizeof(uint32_t));
+    vpar = (uint32_t *)mdc__malloc_array(al, nv ? nv : 1, sizeof(uint32_t));
+    fpar = (uint32_t *)mdc__malloc_array(al, nf ? nf : 1, sizeof(uint32_t));
+    fpty = (uint8_t *)mdc__calloc_array(al, nf ? nf : 1, 1);
+    fbad = (uint8_t *)mdc__calloc_array(al, nf ? nf : 1, 1);
+    if (!m->edge_v || !ecnt || !nb || !lpar || !vpar || !fpar || !fpty || !fbad) goto done;
+    for (size_t v = 0; v < nv; ++v) vpar[v] = (uint32_t)v;
+    for (size_t f = 0; f < nf; ++f) fpar[f] = (uint32_t)f;
+
+    for (size_t v = 0; v < nv; ++v) {
+        const uint32_t b = m->vert_face_off[v], d = m->vert_face_off[v + 1] - b;
+        size_t n = 0, groups = 0;
+        if (d == 0) continue;
+        for (uint32_t i = 0; i < d; ++i) {
+            uint32_t t = m->vert_face[b + i];
+            lpar[i] = i;
+            for (uint32_t k = 0; k < 3; ++k) {
+                uint32_t k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
+                if (m->tri[3 * (size_t)t + k] != v) continue;
+                nb[n].w = m->tri[3 * (size_t)t + k1];
+                nb[n].t = t;
+                nb[n].li = i;
+                nb[n].ek = (k << 1) | 1u;
+                ++n;
+                nb[n].w = m->tri[3 * (size_t)t + k2];
+                nb[n].t = t;
+                nb[n].li = i;
+                nb[n].ek = k2 << 1;
+                ++n;
             }
         }
-    mdc__free(al, t.slot);
-    t.slot = NULL;
+        nbr_sort(nb, n);
+        for (size_t i = 0; i < n;) {
+            size_t j = i + 1;
+            uint32_t w = nb[i].w;
+            while (j < n && nb[j].w == w) ++j;
+            /* triangles meeting along the edge (v, w) are one fan at v */
+            for (size_t k = i + 1; k < j; ++k) {
+                uint32_t x = nb[i].li, y = nb[k].li;
+                while (lpar[x] != x) x = lpar[x];
+                while (lpar[y] != y) y = lpar[y];
+                if (x != y) lpar[x > y ? x : y] = x < y ? x : y;
+            }
+            if (w >= v) {
+                /* v is the smaller end: the edge is made here */
+                uint32_t c = (uint32_t)(j - i);
+                if (ne == cap_e) {
+                    size_t nc = cap_e + cap_e / 2;
+                    uint32_t *a1 = (uint32_t *)mdc__realloc_array(al, m->edge_v, nc, 2 * sizeof(uint32_t));
+                    uint32_t *a2;
+                    if (!a1) goto done;
+                    m->edge_v = a1;
+                    a2 = (uint32_t *)mdc__realloc_array(al, ecnt, nc, sizeof(uint32_t));
+                    if (!a2) goto done;
+                    ecnt = a2;
+                    cap_e = nc;
+                }
+                m->edge_v[2 * ne] = (uint32_t)v;
+                m->edge_v[2 * ne + 1] = w;
+                ecnt[ne] = c;
+                for (size_t k = i; k < j; ++k) m->face_edge[3 * (size_t)nb[k].t + (nb[k].ek >> 1)] = (uint32_t)ne;
+                if (w != v) {
+                    if (c == 1) m->stats.boundary_edges++;
+                    else if (c >= 3) m->stats.nonmanifold_edges++;
+                    else {
+                        /* two triangles: consistent when they run the edge
+                         * oppositely; either way it fixes their relative
+                         * orientation */
+                        uint8_t same = (uint8_t)((nb[i].ek & 1u) == (nb[i + 1].ek & 1u));
+                        if (same) m->stats.inconsistent_edges++;
+                        if (nb[i].t != nb[i + 1].t && !pf_union(fpar, fpty, nb[i].t, nb[i + 1].t, same))
+                            fbad[nb[i].t] = 1;
+                    }
+                }
+                ++ne;
+            }
+            i = j;
+        }
+        for (uint32_t i = 0; i < d; ++i)
+            if (lpar[i] == i) ++groups;
+        if (groups > 1) m->stats.nonmanifold_vertices++;
+    }
     m->ne = ne;
+    m->stats.edges = ne;
     if (ne < cap_e) {
         uint32_t *shrunk = (uint32_t *)mdc__realloc_array(al, m->edge_v, ne ? ne : 1, 2 * sizeof(uint32_t));
         if (shrunk) m->edge_v = shrunk;
     }
+    /* edges with three or more triangles make their part non-orientable
+     * for this purpose (the orientation is not defined there) */
+    if (m->stats.nonmanifold_edges > 0)
+        for (size_t f = 0; f < nf; ++f)
+            for (int k = 0; k < 3; ++k)
+                if (ecnt[m->face_edge[3 * f + (size_t)k]] > 2) fbad[f] = 1;
 
-    /* edge -> triangles and vertex -> triangles, by counting */
-    m->edge_face_off = (uint32_t *)mdc__calloc_array(al, ne + 1, sizeof(uint32_t));
-    m->edge_face = (uint32_t *)mdc__malloc_array(al, nf, 3 * sizeof(uint32_t));
-    m->vert_face_off = (uint32_t *)mdc__calloc_array(al, nv + 1, sizeof(uint32_t));
-    m->vert_face = (uint32_t *)mdc__malloc_array(al, nf, 3 * sizeof(uint32_t));
-    if (!m->edge_face_off || !m->edge_face || !m->vert_face_off || !m->vert_face) goto done;
-    for (size_t i = 0; i < 3 * nf; ++i) {
-        m->edge_face_off[m->face_edge[i] + 1]++;
-        m->vert_face_off[m->tri[i] + 1]++;
-    }
-    for (size_t e = 0; e < ne; ++e) m->edge_face_off[e + 1] += m->edge_face_off[e];
-    for (size_t v = 0; v < nv; ++v) m->vert_face_off[v + 1] += m->vert_face_off[v];
-    cnt = (uint32_t *)mdc__calloc_array(al, (ne > nv ? ne : nv) + 1, sizeof(uint32_t));
-    if (!cnt) goto done;
+    /* edge -> triangles, in increasing triangle order */
+    m->edge_face_off = (uint32_t *)mdc__malloc_array(al, ne + 1, sizeof(uint32_t));
+    m->edge_face = (uint32_t *)mdc__malloc_array(al, nf ? nf : 1, 3 * sizeof(uint32_t));
+    if (!m->edge_face_off || !m->edge_face) goto done;
+    m->edge_face_off[0] = 0;
+    for (size_t e = 0; e < ne; ++e) m->edge_face_off[e + 1] = m->edge_face_off[e] + ecnt[e];
+    memcpy(ecnt, m->edge_face_off, ne * sizeof(uint32_t));
     for (size_t f = 0; f < nf; ++f)
         for (int k = 0; k < 3; ++k) {
-            uint32_t e = m->face_edge[3 * f + k];
-            m->edge_face[m->edge_face_off[e] + cnt[e]++] = (uint32_t)f;
-        }
-    memset(cnt, 0, ((ne > nv ? ne : nv) + 1) * sizeof(uint32_t));
-    for (size_t f = 0; f < nf; ++f)
-        for (int k = 0; k < 3; ++k) {
-            uint32_t v = m->tri[3 * f + k];
-            m->vert_face[m->vert_face_off[v] + cnt[v]++] = (uint32_t)f;
+            uint32_t e = m->face_edge[3 * f + (size_t)k];
+            /* a degenerate triangle lists a repeated edge once */
+            if (k > 0 && m->face_edge[3 * f] == e) continue;
+            if (k > 1 && m->face_edge[3 * f + 1] == e) continue;
+            m->edge_face[ecnt[e]++] = (uint32_t)f;
         }
 
-    /* edge statistics */
-    for (size_t e = 0; e < ne; ++e) {
-        uint32_t c = m->edge_face_off[e + 1] - m->edge_face_off[e];
-        if (c == 1) m->stats.boundary_edges++;
-        else if (c >= 3) m->stats.nonmanifold_edges++;
-        else {
-            /* two triangles: consistent when they run the edge oppositely */
-            uint32_t f0 = m->edge_face[m->edge_face_off[e]], f1 = m->edge_face[m->edge_face_off[e] + 1];
-            int d0 = 0, d1 = 0;
-            for (int k = 0; k < 3; ++k) {
-                if (m->face_edge[3 * f0 + k] == e) d0 = m->tri[3 * f0 + k] == m->edge_v[2 * e];
-                if (m->face_edge[3 * f1 + k] == e) d1 = m->tri[3 * f1 + k] == m->edge_v[2 * e];
-            }
-            if (d0 == d1) m->stats.inconsistent_edges++;
-        }
-    }
-    m->stats.edges = ne;
-
-    /* pinched vertices: the triangles around a vertex form more than one
-     * fan when joined through the edges at that vertex */
-    {
-        uint32_t maxdeg = 0;
-        uint32_t *lp = NULL;
-        for (size_t v = 0; v < nv; ++v) {
-            uint32_t d = m->vert_face_off[v + 1] - m->vert_face_off[v];
-            if (d > maxdeg) maxdeg = d;
-        }
-        lp = (uint32_t *)mdc__malloc_array(al, (size_t)maxdeg + 1, sizeof(uint32_t));
-        if (!lp) goto done;
-        for (size_t v = 0; v < nv; ++v) {
-            uint32_t b = m->vert_face_off[v], d = m->vert_face_off[v + 1] - b, groups = 0;
-            if (d <= 1) continue;
-            for (uint32_t i = 0; i < d; ++i) lp[i] = i;
-            /* edges at v of each incident triangle; join triangles sharing one.
-             * Edge lists are short except at pathological hubs; an edge's
-             * triangles are found through the edge table, so this is linear
-             * in the number of incident corners. */
-            for (uint32_t i = 0; i < d; ++i) {
-                uint32_t f = m->vert_face[b + i];
-                for (int k = 0; k < 3; ++k) {
-                    uint32_t e = m->face_edge[3 * f + k];
-                    uint32_t ea = m->edge_v[2 * e], eb = m->edge_v[2 * e + 1];
-                    if (ea != v && eb != v) continue;
-                    /* join f with the first triangle of this edge: all
-                     * triangles of e end up in one group */
-                    {
-                        uint32_t g = m->edge_face[m->edge_face_off[e]];
-                        /* locate g among v's triangles (sorted): binary search */
-                        uint32_t lo = 0, hi = d;
-                        while (lo < hi) {
-                            uint32_t mid = lo + (hi - lo) / 2;
-                            if (m->vert_face[b + mid] < g) lo = mid + 1;
-                            else hi = mid;
-                        }
-                        if (lo < d && m->vert_face[b + lo] == g) uf_union(lp, i, lo);
-                    }
-                }
-            }
-            for (uint32_t i = 0; i < d; ++i)
-                if (uf_find(lp, i) == i) ++groups;
-            if (groups > 1) m->stats.nonmanifold_vertices++;
-        }
-        mdc__free(al, lp);
-    }
-
-    /* parts: triangles joined through shared vertices */
-    parent = (uint32_t *)mdc__malloc_array(al, nv ? nv : 1, sizeof(uint32_t));
+    /* parts: triangles joined through shared vertices, numbered in order of
+     * their lowest triangle */
     m->face_part = (uint32_t *)mdc__malloc_array(al, nf ? nf : 1, sizeof(uint32_t));
-    if (!parent || !m->face_part) goto done;
-    for (size_t v = 0; v < nv; ++v) parent[v] = (uint32_t)v;
+    pnum = (uint32_t *)mdc__calloc_array(al, nv ? nv : 1, sizeof(uint32_t));
+    if (!m->face_part || !pnum) goto done;
     for (size_t f = 0; f < nf; ++f) {
-        uf_union(parent, m->tri[3 * f], m->tri[3 * f + 1]);
-        uf_union(parent, m->tri[3 * f], m->tri[3 * f + 2]);
+        /* triangles with a repeated vertex still join their corners */
+        uf_union(vpar, m->tri[3 * f], m->tri[3 * f + 1]);
+        uf_union(vpar, m->tri[3 * f], m->tri[3 * f + 2]);
     }
-    /* number parts in order of their lowest triangle; cnt[root] = part + 1 */
-    memset(cnt, 0, ((ne > nv ? ne : nv) + 1) * sizeof(uint32_t));
     {
         size_t np = 0;
         for (size_t f = 0; f < nf; ++f) {
-            uint32_t r = uf_find(parent, m->tri[3 * f]);
-            if (cnt[r] == 0) cnt[r] = (uint32_t)++np;
-            m->face_part[f] = cnt[r] - 1;
+            uint32_t r = uf_find(vpar, m->tri[3 * f]);
+            if (pnum[r] == 0) pnum[r] = (uint32_t)++np;
+            m->face_part[f] = pnum[r] - 1;
         }
         m->nparts = np;
         m->parts = (mdc__part *)mdc__calloc_array(al, np ? np : 1, sizeof(mdc__part));
         if (!m->parts) goto done;
+        for (size_t p = 0; p < np; ++p) {
+            m->parts[p].closed = 1;
+            m->parts[p].orientable = 1;
+        }
         for (size_t f = 0; f < nf; ++f) {
             mdc__part *p = &m->parts[m->face_part[f]];
             p->triangles++;
             p->area += tri_area(m->pos, m->tri + 3 * f);
+            if (fbad[f]) p->orientable = 0;
         }
         for (size_t v = 0; v < nv; ++v)
             if (m->vert_face_off[v + 1] > m->vert_face_off[v])
                 m->parts[m->face_part[m->vert_face[m->vert_face_off[v]]]].vertices++;
-        for (size_t p = 0; p < np; ++p) m->parts[p].closed = 1;
         for (size_t e = 0; e < ne; ++e) {
             uint32_t c = m->edge_face_off[e + 1] - m->edge_face_off[e];
             mdc__part *p = &m->parts[m->face_part[m->edge_face[m->edge_face_off[e]]]];
             p->edges++;
             if (c != 2) p->closed = 0;
         }
-    }
-
-    /* orientability of manifold parts: propagate orientations breadth first */
-    fans = (unsigned char *)mdc__calloc_array(al, nf ? nf : 1, 1); /* bit0 seen, bit1 flipped */
-    {
-        uint32_t *queue = (uint32_t *)mdc__malloc_array(al, nf ? nf : 1, sizeof(uint32_t));
-        unsigned char *bad = (unsigned char *)mdc__calloc_array(al, m->nparts ? m->nparts : 1, 1);
-        if (!fans || !queue || !bad) {
-            mdc__free(al, queue);
-            mdc__free(al, bad);
-            goto done;
-        }
-        for (size_t e = 0; e < ne; ++e)
-            if (m->edge_face_off[e + 1] - m->edge_face_off[e] > 2)
-                bad[m->face_part[m->edge_face[m->edge_face_off[e]]]] = 1;
-        for (size_t s = 0; s < nf; ++s) {
-            size_t qh = 0, qt = 0;
-            if (fans[s] & 1) continue;
-            fans[s] = 1;
-            queue[qt++] = (uint32_t)s;
-            while (qh < qt) {
-                uint32_t f = queue[qh++];
-                int ff = (fans[f] >> 1) & 1;
-                for (int k = 0; k < 3; ++k) {
-                    uint32_t e = m->face_edge[3 * f + k];
-                    uint32_t o = m->edge_face_off[e];
-                    uint32_t g, dirf, dirg;
-                    if (m->edge_face_off[e + 1] - o != 2) continue;
-                    g = m->edge_face[o] == f ? m->edge_face[o + 1] : m->edge_face[o];
-                    dirf = m->tri[3 * f + k] == m->edge_v[2 * e];
-                    dirg = 0;
-                    for (int j = 0; j < 3; ++j)
-                        if (m->face_edge[3 * g + j] == e) dirg = m->tri[3 * g + j] == m->edge_v[2 * e];
-                    {
-                        /* g must be flipped relative to f iff both run e the same way */
-                        int want = ff ^ (dirf == dirg);
-                        if (!(fans[g] & 1)) {
-                            fans[g] = (unsigned char)(1 | (want << 1));
-                            queue[qt++] = g;
-                        } else if (((fans[g] >> 1) & 1) != want) {
-                            bad[m->face_part[f]] = 1;
-                        }
-                    }
-                }
-            }
-        }
-        for (size_t p = 0; p < m->nparts; ++p) {
+        for (size_t p = 0; p < np; ++p) {
             mdc__part *pp = &m->parts[p];
-            pp->orientable = !bad[p];
             pp->euler = (int64_t)pp->vertices - (int64_t)pp->edges + (int64_t)pp->triangles;
             pp->genus = (pp->closed && pp->orientable && (2 - pp->euler) % 2 == 0 && pp->euler <= 2)
                             ? (2 - pp->euler) / 2 : -1;
             if (pp->closed) m->stats.closed_parts++;
         }
-        m->stats.parts = m->nparts;
-        mdc__free(al, queue);
-        mdc__free(al, bad);
+        m->stats.parts = np;
     }
     st = MDC_OK;
-    goto done;
-done_t:
-    mdc__free(al, t.slot);
 done:
-    mdc__free(al, parent);
-    mdc__free(al, cnt);
-    mdc__free(al, fans);
+    mdc__free(al, fill);
+    mdc__free(al, ecnt);
+    mdc__free(al, nb);
+    mdc__free(al, lpar);
+    mdc__free(al, vpar);
+    mdc__free(al, fpar);
+    mdc__free(al, fpty);
+    mdc__free(al, fbad);
+    mdc__free(al, pnum);
     if (st != MDC_OK) mdc__fail_simple(diag, st, "out of memory building the mesh adjacency");
     return st;
 }
@@ -578,6 +666,8 @@ mdc_status mdc__mesh_build(const mdc__alloc *al, const mdc_mesh_params *params,
     uint32_t *rep = NULL;
     double *q = NULL;
     mdc__buf degen = {NULL, 0, 0}; /* dropped degenerate faces: f, v0, v1, v2 */
+    uint64_t *dslot = NULL;
+    size_t dmask = 0;
 
     if (nf == 0) {
         st = mdc__fail_simple(diag, MDC_ERROR_EMPTY_MESH, "the mesh has no triangles");
@@ -644,7 +734,6 @@ mdc_status mdc__mesh_build(const mdc__alloc *al, const mdc_mesh_params *params,
         mdc__frame fr;
         double lo[3] = {DBL_MAX, DBL_MAX, DBL_MAX}, hi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX}, dn = 0.0, tol;
         size_t kept_v = 0, kept_f = 0;
-        idtable dt;
         used = (unsigned char *)mdc__calloc_array(al, nv ? nv : 1, 1);
         rep = (uint32_t *)mdc__malloc_array(al, nv ? nv : 1, sizeof(uint32_t));
         q = (double *)mdc__malloc_array(al, nv ? nv : 1, 3 * sizeof(double));
@@ -679,7 +768,16 @@ mdc_status mdc__mesh_build(const mdc__alloc *al, const mdc_mesh_params *params,
             if (used[v] && rep[v] != v) m->stats.welded_vertices++;
 
         /* remap, drop degenerate and duplicate triangles (in place) */
-        if (!idtable_init(al, &dt, nf)) goto fail;
+        /* duplicate triangles: a table of kept triangles keyed by their
+         * sorted vertices, each slot with the key's hash tag beside it */
+        {
+            size_t cap = 16;
+            while (cap < 2 * nf) cap *= 2;
+            dslot = (uint64_t *)mdc__malloc_array(al, cap, sizeof(uint64_t));
+            if (!dslot) goto fail;
+            memset(dslot, 0xff, cap * sizeof(uint64_t));
+            dmask = cap - 1;
+        }
         for (size_t f = 0; f < nf; ++f) {
             uint32_t t3[3], s3[3];
             for (int k = 0; k < 3; ++k) t3[k] = rep[tri[3 * f + k]];
@@ -707,19 +805,22 @@ mdc_status mdc__mesh_build(const mdc__alloc *al, const mdc_mesh_params *params,
             }
             sort3(t3, s3);
             {
-                size_t h = (size_t)mdc__hash64(((uint64_t)s3[0] << 42) ^ ((uint64_t)s3[1] << 21) ^
-                                               s3[2] ^ ((uint64_t)s3[0] >> 22)) & dt.mask;
+                uint64_t hk = mdc__hash64(mdc__hash64(((uint64_t)s3[0] << 32) | s3[1]) ^ s3[2]);
+                size_t h = (size_t)hk & dmask;
                 int dup = 0;
                 for (;;) {
-                    uint32_t g = dt.slot[h], o3[3];
-                    if (g == NONE) break;
-                    sort3(tri + 3 * g, o3);
-                    if (o3[0] == s3[0] && o3[1] == s3[1] && o3[2] == s3[2]) {
-                        dup = 1;
-                        m->input_face_map[f] = g; /* kept index, fixed below */
-                        break;
+                    uint64_t e = dslot[h];
+                    uint32_t g = (uint32_t)e, o3[3];
+                    if (e == UINT64_MAX) break;
+                    if ((e >> 32) == (hk >> 32)) {
+                        sort3(tri + 3 * (size_t)g, o3);
+                        if (o3[0] == s3[0] && o3[1] == s3[1] && o3[2] == s3[2]) {
+                            dup = 1;
+                            m->input_face_map[f] = g; /* kept index */
+                            break;
+                        }
                     }
-                    h = (h + 1) & dt.mask;
+                    h = (h + 1) & dmask;
                 }
                 if (dup) {
                     m->stats.dropped_duplicate++;
@@ -727,13 +828,14 @@ mdc_status mdc__mesh_build(const mdc__alloc *al, const mdc_mesh_params *params,
                 }
                 /* keep: compact in place (kept_f <= f) */
                 for (int k = 0; k < 3; ++k) tri[3 * kept_f + k] = t3[k];
-                dt.slot[h] = (uint32_t)kept_f;
+                dslot[h] = (hk & 0xffffffff00000000ULL) | (uint32_t)kept_f;
                 m->face_map[kept_f] = (uint32_t)f;
                 m->input_face_map[f] = (uint32_t)kept_f;
                 ++kept_f;
             }
         }
-        mdc__free(al, dt.slot);
+        mdc__free(al, dslot);
+        dslot = NULL;
 
         /* compact vertices: representatives that a kept triangle uses, in
          * input order */
@@ -826,6 +928,7 @@ fail:
     mdc__free(al, pos);
     mdc__free(al, tri);
     mdc__buf_free(al, &degen);
+    mdc__free(al, dslot);
     if (m) {
         m->alloc = *al;
         mesh_release(m);

@@ -28,6 +28,9 @@
  * section was at least this share of the section the sweep through the
  * junction meets: the arms of a Y are ~1, a leg on a body ~0.2-0.4. */
 #define FORK_RATIO 0.6
+/* The first piece a branch cuts off may be at most this many times the
+ * area of the branch's own ATLs. */
+#define PIECE_SHARE 4.0
 
 /* ---- small helpers ------------------------------------------------------- */
 
@@ -342,7 +345,28 @@ size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const d
             if (!(limb >= FORK_RATIO * before) || !(after >= FORK_RATIO * before) ||
                 !(after >= FORK_RATIO * limb))
                 continue;
-            tr[nt0].cut = at - 1;
+            {
+                /* The plane passes the junction's skeleton vertex somewhere
+                 * inside the fork. The fork starts where the section swells
+                 * out of the tube's level on the way to its widest (the
+                 * crotch): walk back from the widest point of the last
+                 * three radii to a quarter of the swell. */
+                double r = r1[at - 1], base = DBL_MAX, peak = -DBL_MAX, lim;
+                size_t kk = at - 1, pk = at - 1;
+                for (size_t q = at; q-- > 0 && t[at - 1] - t[q] <= 3.0 * r;)
+                    if (fs[q] > peak) {
+                        peak = fs[q];
+                        pk = q;
+                    }
+                for (size_t q = pk + 1; q-- > 0 && t[pk] - t[q] <= 3.0 * r;)
+                    if (t[pk] - t[q] >= r && fs[q] < base) base = fs[q];
+                if (base < DBL_MAX && peak > base) {
+                    lim = base + 0.25 * (peak - base);
+                    kk = pk;
+                    while (kk > 0 && t[pk] - t[kk] < 3.0 * r && fs[kk] > lim) --kk;
+                }
+                tr[nt0].cut = (uint32_t)kk;
+            }
             tr[nt0].sign = 2;
             ++nt0;
         }
@@ -1049,6 +1073,18 @@ static int extract(sstate *s, uint32_t b, double *scratch_d, uint32_t *cuts, uin
     }
     nc = mdc__critical_points(&cp, s->st, s->sf, s->sf2, s->sh, s->sg, s->ns, s->fork_at,
                               s->fork_size, s->nfork, s->sfs, cuts, kinds, &entered, scratch_d);
+    if (nc > 0) {
+        /* A branch's first piece is the part its own ATLs stand for: a
+         * piece far larger than that comes from a short branch in the
+         * middle of something big (a spur of a sheet's medial tree) whose
+         * plane wandered across it. Such a branch cuts nothing. */
+        double area = 0.0;
+        for (size_t i = 0; i < s->visited.n; ++i) {
+            uint32_t tt = s->visited.v[i];
+            if (d->tri_comp[tt] == NONE && s->front_at[tt] <= cuts[0]) area += s->area[tt];
+        }
+        if (area > PIECE_SHARE * d->br.weight[b]) nc = 0;
+    }
     for (size_t j = 0; j < nc; ++j) {
         uint32_t c = cuts[j], id = (uint32_t)s->ncomp;
         size_t count = 0;
