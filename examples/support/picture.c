@@ -111,6 +111,12 @@ int mdx_render_mesh_png(const char *path, const mdc_mesh *mesh, const uint32_t *
         p.line_style[0].width = 3.0;
         p.line_style[1].width = 1.5;
         p.xray_alpha = 0.6;
+        if (p.face_labels) {
+            /* the default red is close to the palette's first colour, which
+             * the largest part often gets: over labels, draw it near black */
+            static const unsigned char dark[4] = {30, 30, 30, 255};
+            memcpy(p.line_style[0].rgba, dark, sizeof dark);
+        }
     }
     st = mdc_render(mdc_mesh_positions(mesh), mdc_mesh_vertex_count(mesh),
                     mdc_mesh_triangles(mesh), nf, &p, &img, &diag);
