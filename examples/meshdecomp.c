@@ -507,7 +507,7 @@ typedef struct progress {
     int tty;          /* stderr is a terminal */
     int quiet;
     int drawn_len;    /* length of the line on the screen, 0 for none */
-    char what[32];    /* what that line shows */
+    char what[80];    /* what that line shows */
 } progress;
 
 /* Draws "meshdecomp: WHAT NN%" over the previous line (fraction < 0: no
@@ -520,7 +520,7 @@ static void progress_show(progress *p, const char *what, double fraction)
     double t = now_seconds();
     int n, same;
     if (p->quiet || !p->tty || t - p->start < QUIET_SECONDS) return;
-    same = strncmp(p->what, what, sizeof p->what - 1) == 0;
+    same = strncmp(p->what, what, sizeof p->what - 1) == 0; /* a long WHAT is cut short */
     if (p->drawn_len && same && t - p->last_draw < 0.1) return;
     if (fraction >= 0.0)
         n = snprintf(line, sizeof line, "meshdecomp: %s %d%%", what, (int)(fraction * 100.0));
