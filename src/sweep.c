@@ -445,9 +445,14 @@ typedef struct sstate {
     uint32_t *stamp;      /* nf */
     uint32_t *front_at;   /* nf: sample at which the triangle was reached */
     uint8_t *state;       /* nf: 1 front, 2 swept */
+    uint8_t *nbelow;      /* nf: vertices below the plane when last looked at */
     uint8_t *valid;       /* nf: three distinct vertices */
     double *area;         /* nf */
     uint32_t *secstamp;   /* nf: step at which a loop walk used the triangle */
+    uint32_t *vd_id;      /* nv: plane the cached distance belongs to */
+    double *vd;           /* nv: cached signed distance to the plane */
+    uint32_t plane_id;
+    double *tnorm;        /* 3 nf: unit triangle normals */
     seg *segs;            /* one loop in walking order */
     size_t nseg, cseg;
     vec32 front, nfront, stack, visited;
@@ -523,17 +528,33 @@ static int push_sample(sstate *s, double t, double f, double f2, uint32_t h, dou
 }
 
 /* Signed distances of a triangle's vertices to the plane; returns how many
- * are strictly below it. */
-static int classify(const sstate *s, uint32_t t, const double *p, const double *n, double *dv)
+ * are strictly below it. A vertex's distance is computed once per plane
+ * (s->plane_id changes whenever the plane moves or turns): the triangles of
+ * the front share their vertices about six times over. */
+static int classify(sstate *s, uint32_t t, const double *p, const double *n, double *dv)
 {
     int below = 0;
     for (int k = 0; k < 3; ++k) {
-        const double *x = s->q + 3 * (size_t)s->m->tri[3 * (size_t)t + k];
-        double dd[3] = {x[0] - p[0], x[1] - p[1], x[2] - p[2]};
-        dv[k] = dot3(dd, n);
+        uint32_t v = s->m->tri[3 * (size_t)t + k];
+        if (s->vd_id[v] != s->plane_id) {
+            const double *x = s->q + 3 * (size_t)v;
+            double dd[3] = {x[0] - p[0], x[1] - p[1], x[2] - p[2]};
+            s->vd[v] = dot3(dd, n);
+            s->vd_id[v] = s->plane_id;
+        }
+        dv[k] = s->vd[v];
         below += dv[k] < 0.0;
     }
     return below;
+}
+
+/* The plane moved or turned: every cached vertex distance is stale. */
+static void plane_changed(sstate *s)
+{
+    if (++s->plane_id == 0) {
+        memset(s->vd_id, 0, s->m->nv * sizeof(uint32_t));
+        s->plane_id = 1;
+    }
 }
 
 /* Reaches the neighbours of triangle t across its edges: those with a
@@ -574,6 +595,7 @@ static int reach_neighbours(sstate *s, uint32_t t0, const double *p, const doubl
                 s->front_at[g] = sample;
                 s->visited_area += s->area[g];
                 if (!vec_push(s->al, &s->visited, g)) return 0;
+                s->nbelow[g] = (uint8_t)below;
                 if (below == 3) {
                     s->state[g] = 2;
                     if (!vec_push(s->al, &s->stack, g)) return 0;
@@ -598,7 +620,7 @@ typedef struct section {
 
 /* Where the plane crosses triangle t: 0 when it does not straddle it;
  * otherwise the two crossed edges and their crossing points. */
-static int tri_cut(const sstate *s, uint32_t t, const double *p, const double *n, uint32_t e[2],
+static int tri_cut(sstate *s, uint32_t t, const double *p, const double *n, uint32_t e[2],
                    double pt[2][3])
 {
     const mdc_mesh *m = s->m;
@@ -643,6 +665,7 @@ static int adopt(sstate *s, uint32_t g, uint32_t sample)
     s->stamp[g] = s->cur;
     s->front_at[g] = sample;
     s->state[g] = 1;
+    s->nbelow[g] = 1; /* it straddles the plane; its neighbours get a look next step */
     s->visited_area += s->area[g];
     return vec_push(s->al, &s->visited, g) && vec_push(s->al, &s->nfront, g);
 }
@@ -740,8 +763,8 @@ static int cross_section(sstate *s, const double *p, const double *n, mdc_sweep_
             for (int c = 0; c < 3; ++c) area2[c] += c3[c];
             if (k + 1 < no || (closed && no > 1)) {
                 double n1[3], n2[3], x[3];
-                tri_normal(s->q, m->tri + 3 * (size_t)sg->tri, n1);
-                tri_normal(s->q, m->tri + 3 * (size_t)s->segs[(k + 1) % no].tri, n2);
+                memcpy(n1, s->tnorm + 3 * (size_t)sg->tri, sizeof n1);
+                memcpy(n2, s->tnorm + 3 * (size_t)s->segs[(k + 1) % no].tri, sizeof n2);
                 cross3(n1, n2, x);
                 for (int c = 0; c < 3; ++c) nsum[c] += x[c];
             }
@@ -912,6 +935,7 @@ static int sweep_branch(sstate *s, uint32_t b)
 
     /* seed: the unassigned triangle of the branch's ATLs lying furthest
      * behind the plane through the leaf, preferring the first edges */
+    plane_changed(s);
     for (uint32_t i = br->edge_off[b]; i < br->edge_off[b + 1] && seedt == NONE; ++i) {
         uint32_t e = br->edges[i];
         for (uint32_t j = sk->atl_off[e]; j < sk->atl_off[e + 1]; ++j) {
@@ -945,14 +969,18 @@ static int sweep_branch(sstate *s, uint32_t b)
     }
     /* the plane starts at the seed's lowest vertex */
     for (int c = 0; c < 3; ++c) p[c] = lp[c] + seed_d * n[c];
+    plane_changed(s);
     s->stamp[seedt] = s->cur;
     s->front_at[seedt] = 0;
     s->state[seedt] = 1;
+    s->nbelow[seedt] = 0;
     s->visited_area = s->area[seedt];
     if (!vec_push(s->al, &s->front, seedt) || !vec_push(s->al, &s->visited, seedt)) return 0;
     budget = 4.0 * br->weight[b] + 1e-300;
+    /* no bound until the first cross-section: the cap's first step may
+     * reach a ring far wider than anything known yet */
     memcpy(s->near_c, p, sizeof s->near_c);
-    s->near_r2 = (3.0 * s->median_edge) * (3.0 * s->median_edge);
+    s->near_r2 = DBL_MAX;
     if (!push_sample(s, 0.0, 0.0, 0.0, 0, 0.0, p, n)) return 0;
 
     while (s->front.n > 0 && nsteps++ < max_steps) {
@@ -964,7 +992,7 @@ static int sweep_branch(sstate *s, uint32_t b)
         } else {
             /* the nearest vertex above; a floor keeps a plane that turned
              * about its centre from crawling over vertices it just left */
-            const double floor_step = 0.05 * (s->median_edge > 0 ? s->median_edge : 1e-9);
+            const double floor_step = 0.25 * (s->median_edge > 0 ? s->median_edge : 1e-9);
             for (size_t i = 0; i < s->front.n; ++i) {
                 double dv[3];
                 classify(s, s->front.v[i], p, n, dv);
@@ -975,6 +1003,7 @@ static int sweep_branch(sstate *s, uint32_t b)
         }
         if (!(delta > 0.0)) delta = 1e-9;
         for (int c = 0; c < 3; ++c) p[c] += delta * n[c];
+        plane_changed(s);
         t += delta;
         ++sample;
 
@@ -987,7 +1016,11 @@ static int sweep_branch(sstate *s, uint32_t b)
             int below = classify(s, tt, p, n, dv);
             if (below == 3) s->state[tt] = 2;
             else if (!vec_push(s->al, &s->nfront, tt)) return 0;
-            if (!reach_neighbours(s, tt, p, n, sample)) return 0;
+            /* A neighbour can only have been left out while none of its
+             * vertices was below; one of this triangle's going below is
+             * what can change that, so only then look again. */
+            if (below > s->nbelow[tt] && !reach_neighbours(s, tt, p, n, sample)) return 0;
+            s->nbelow[tt] = (uint8_t)below;
         }
         {
             vec32 tmp = s->front;
@@ -1024,6 +1057,7 @@ static int sweep_branch(sstate *s, uint32_t b)
             turn_towards(n, sec.ns, max_turn);
             /* keep the plane through the section's centre */
             if (sec.f > 0) memcpy(p, sec.centroid, sizeof p);
+            plane_changed(s);
         }
 
         /* 5. stop: the branch is done when its end is behind the plane, or
@@ -1144,10 +1178,10 @@ static int save_samples(sstate *s, const uint32_t *crit)
 static void sstate_free(sstate *s)
 {
     const mdc__alloc *al = s->al;
-    void *a[] = {s->stamp, s->front_at, s->state, s->valid, s->area, s->secstamp,
+    void *a[] = {s->stamp, s->front_at, s->state, s->nbelow, s->valid, s->area, s->secstamp,
                  s->segs, s->front.v, s->nfront.v, s->stack.v, s->visited.v, s->st,
                  s->sf, s->sf2, s->sg, s->sp, s->sn, s->sfs, s->sh, s->comp_branch, s->comp_t0,
-                 s->comp_t1, s->limb, s->fork_at, s->fork_size};
+                 s->comp_t1, s->limb, s->fork_at, s->fork_size, s->vd_id, s->vd, s->tnorm};
     for (size_t i = 0; i < sizeof a / sizeof a[0]; ++i) mdc__free(al, a[i]);
     mdc__buf_free(al, &s->all);
 }
@@ -1171,22 +1205,28 @@ mdc_status mdc__sweep_all(mdc_decomp *d, const mdc__progress *prog, mdc_diag *di
     s.stamp = (uint32_t *)mdc__calloc_array(al, m->nf ? m->nf : 1, sizeof(uint32_t));
     s.front_at = (uint32_t *)mdc__malloc_array(al, m->nf ? m->nf : 1, sizeof(uint32_t));
     s.state = (uint8_t *)mdc__calloc_array(al, m->nf ? m->nf : 1, 1);
+    s.nbelow = (uint8_t *)mdc__calloc_array(al, m->nf ? m->nf : 1, 1);
     s.valid = (uint8_t *)mdc__malloc_array(al, m->nf ? m->nf : 1, 1);
     s.area = (double *)mdc__malloc_array(al, m->nf ? m->nf : 1, sizeof(double));
     s.secstamp = (uint32_t *)mdc__calloc_array(al, m->nf ? m->nf : 1, sizeof(uint32_t));
     s.limb = (double *)mdc__calloc_array(al, d->skel.nn ? d->skel.nn : 1, sizeof(double));
+    s.vd_id = (uint32_t *)mdc__calloc_array(al, m->nv ? m->nv : 1, sizeof(uint32_t));
+    s.vd = (double *)mdc__malloc_array(al, m->nv ? m->nv : 1, sizeof(double));
+    s.tnorm = (double *)mdc__malloc_array(al, m->nf ? m->nf : 1, 3 * sizeof(double));
     d->sw.sample_off = (uint32_t *)mdc__calloc_array(al, d->br.nb + 1, sizeof(uint32_t));
-    if (!d->tri_comp || !s.stamp || !s.front_at || !s.state || !s.valid || !s.area || !s.secstamp ||
-        !s.limb || !d->sw.sample_off)
+    if (!d->tri_comp || !s.stamp || !s.front_at || !s.state || !s.nbelow || !s.valid || !s.area || !s.secstamp ||
+        !s.limb || !s.vd_id || !s.vd || !s.tnorm || !d->sw.sample_off)
         goto done;
     memset(d->tri_comp, 0xff, (m->nf ? m->nf : 1) * sizeof(uint32_t));
     for (size_t t = 0; t < m->nf; ++t) {
         const uint32_t *tv = m->tri + 3 * t;
         s.valid[t] = (uint8_t)(tv[0] != tv[1] && tv[1] != tv[2] && tv[0] != tv[2]);
         s.area[t] = tri_area(d->q, tv);
+        tri_normal(d->q, tv, s.tnorm + 3 * t);
     }
     s.median_edge = median_edge_length(al, m, d->q);
     s.step = 0;
+    s.plane_id = 1;
 
     for (size_t b = 0; b < d->br.nb; ++b) {
         if (mdc__report(prog, MDC_STAGE_SWEEP, d->br.nb ? (double)b / (double)d->br.nb : 1.0)) {
