@@ -18,7 +18,10 @@ target_link_libraries(mdc_examples_support PUBLIC meshdecomp)
 if(MDC_LIBM)
   target_link_libraries(mdc_examples_support PUBLIC m)
 endif()
+
+mdc_add_example(segcompare)
 mdc_add_example(meshinfo)
+mdc_add_example(mkshape)
 
 # meshinfo --render draws through the support library.
 target_link_libraries(meshinfo PRIVATE mdc_examples_support)
