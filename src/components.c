@@ -14,6 +14,9 @@
 #include <string.h>
 
 #define NONE UINT32_MAX
+/* area / boundary^2 below which a component is a sliver (a band lower than
+ * a quarter of its radius) */
+#define SLIVER (1.0 / (32.0 * 3.14159265358979323846))
 
 typedef struct cstate {
     const mdc__alloc *al;
@@ -64,8 +67,8 @@ static uint64_t area_key(double a, uint32_t c)
     return mdc__heap_key(bits, c);
 }
 
-/* Merges every component below its part's threshold into the neighbour it
- * shares the longest boundary with, smallest first. */
+/* Merges every component below its part's threshold, and every sliver,
+ * into the neighbour it shares the longest boundary with, smallest first. */
 static int merge_small(cstate *cs, mdc_decomp *d, double rel)
 {
     const mdc_mesh *m = cs->m;
@@ -74,19 +77,19 @@ static int merge_small(cstate *cs, mdc_decomp *d, double rel)
     uint32_t *touched = NULL;
     size_t ntouched = 0;
     int ok = 0;
-    if (rel <= 0.0 || cs->nc < 2) return 1;
+    if (cs->nc < 2) return 1;
     if (!mdc__heap_init(cs->al, &h, cs->nc)) return 0;
     acc = (double *)mdc__calloc_array(cs->al, cs->nc, sizeof(double));
     touched = (uint32_t *)mdc__malloc_array(cs->al, cs->nc, sizeof(uint32_t));
     if (!acc || !touched) goto done;
-    for (size_t c = 0; c < cs->nc; ++c) {
-        double thr = rel * m->parts[cs->part[c]].area;
-        if (cs->head[c] != NONE && cs->area[c] < thr) mdc__heap_append(&h, area_key(cs->area[c], (uint32_t)c));
-    }
+    /* every component is looked at once, smallest first: small ones merge,
+     * and so do slivers (see below) of any size */
+    for (size_t c = 0; c < cs->nc; ++c)
+        if (cs->head[c] != NONE) mdc__heap_append(&h, area_key(cs->area[c], (uint32_t)c));
     mdc__heap_build(&h);
     while (h.size > 0) {
         uint32_t c = mdc__heap_pop(&h, NULL), best = NONE;
-        double bl = -1.0;
+        double bl = -1.0, boundary = 0.0, thr = rel * m->parts[cs->part[c]].area;
         ntouched = 0;
         /* boundary lengths to each neighbouring component */
         for (uint32_t t = cs->head[c]; t != NONE; t = cs->next[t])
@@ -105,6 +108,7 @@ static int merge_small(cstate *cs, mdc_decomp *d, double rel)
             }
         for (size_t i = 0; i < ntouched; ++i) {
             uint32_t o = touched[i];
+            boundary += acc[o];
             if (acc[o] > bl || (acc[o] == bl && o < best)) {
                 bl = acc[o];
                 best = o;
@@ -112,17 +116,19 @@ static int merge_small(cstate *cs, mdc_decomp *d, double rel)
         }
         for (size_t i = 0; i < ntouched; ++i) acc[touched[i]] = 0.0;
         if (best == NONE) continue; /* alone in its part */
+        /* A sliver: a band between two nearby cuts, which two sweeps make
+         * when they find the same narrowing from both sides. Its area is
+         * small against the square of its boundary: a band of height h
+         * round a tube of radius r has area / boundary^2 = h / (8 pi r),
+         * so below SLIVER it is lower than a quarter of its radius. */
+        if (!(cs->area[c] < thr) && !(cs->area[c] < SLIVER * boundary * boundary)) continue;
         /* c joins best: relabel c's triangles lazily through the union-find */
         cs->parent[c] = best;
         cs->next[cs->tail[best]] = cs->head[c];
         cs->tail[best] = cs->tail[c];
         cs->head[c] = cs->tail[c] = NONE;
         cs->area[best] += cs->area[c];
-        if (mdc__heap_contains(&h, best)) {
-            double thr = rel * m->parts[cs->part[best]].area;
-            if (cs->area[best] >= thr) mdc__heap_remove(&h, best);
-            else mdc__heap_update(&h, area_key(cs->area[best], best));
-        }
+        if (mdc__heap_contains(&h, best)) mdc__heap_update(&h, area_key(cs->area[best], best));
         if (d->comp[best].branch == NONE && d->comp[c].branch != NONE) {
             /* keep the sweep's record when a leftover absorbs a swept part */
             d->comp[best].branch = d->comp[c].branch;

@@ -257,6 +257,13 @@ static size_t transitions(const double *t, const double *g, const double *rho, c
                 continue;
             }
         }
+        /* a fall whose thin side ends the profile within a radius and a
+         * half is the sweep reaching what was cut before it (the same neck
+         * from its other side), not a part of its own */
+        if (sign < 0 && t[n - 1] - t[cut] < 1.5 * rho[cut]) {
+            i = j + 1;
+            continue;
+        }
         if (mag >= ljump && cut >= cap_end && (sign > 0 || cut < end_cap) &&
             (nt == 0 || cut > out[nt - 1].cut)) {
             out[nt].cut = (uint32_t)cut;

@@ -92,6 +92,9 @@ mdc_add_test(shapes)
 # ---- skeleton: contraction, tree, branches ----
 mdc_add_test(skeleton)
 
+# ---- decomposition: sweep, components, quality gates ----
+mdc_add_test(decompose TIMEOUT 900)
+
 # ---- segmentation metrics ----
 mdc_add_test(metrics)
 add_subdirectory(quality)
