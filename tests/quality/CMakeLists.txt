@@ -29,3 +29,21 @@ set_tests_properties(quality_baselines PROPERTIES TIMEOUT 120)
 # docs/metrics.md; exits 77 (skipped) without the shared data.
 add_test(NAME quality_psb_humans COMMAND psb_humans --psb-dir "${_mdc_psb_dir}" --check)
 set_tests_properties(quality_psb_humans PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# segcompare end to end: the value segeval gives for plier humans 0 vs 1
+# (tests/test_metrics.c), and one line of error on a label file of the
+# wrong length.
+if(TARGET segcompare AND EXISTS "${_mdc_psb_dir}/psb_plier_201.obj")
+  set(_seg "${_mdc_psb_dir}/seg/psb_plier_201")
+  add_test(NAME segcompare_psb COMMAND segcompare --json "${_mdc_psb_dir}/psb_plier_201.obj"
+           "${_seg}/201_0.seg" "${_seg}/201_1.seg")
+  set_tests_properties(segcompare_psb PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"RI\": 0\\.0267165996, \"HD\": 0\\.0583452211")
+  add_test(NAME segcompare_bad_input COMMAND segcompare "${_mdc_psb_dir}/psb_plier_201.obj"
+           "${_mdc_psb_dir}/seg/psb_ant_81/81_0.seg" "${_seg}/201_1.seg")
+  set_tests_properties(segcompare_bad_input PROPERTIES
+    PASS_REGULAR_EXPRESSION "^segcompare: [^\n]*81_0\\.seg:8971: [^\n]*\n$")
+  add_test(NAME segcompare_bad_input_status COMMAND segcompare "${_mdc_psb_dir}/psb_plier_201.obj"
+           "${_mdc_psb_dir}/seg/psb_ant_81/81_0.seg" "${_seg}/201_1.seg")
+  set_tests_properties(segcompare_bad_input_status PROPERTIES WILL_FAIL ON)
+endif()
