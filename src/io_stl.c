@@ -335,7 +335,6 @@ static void put_triple(mdc__out *o, const char *lead, const double *x, int preci
 mdc_status mdc__write_stl(const mdc_mesh *m, mdc_format format, const mdc__wopts *w,
                           mdc__out *o, mdc_diag *diag)
 {
-    (void)diag;
     if (format == MDC_FORMAT_STL_ASCII) {
         mdc__out_str(o, "solid libmeshdecomp\n");
         for (size_t f = 0; f < m->nf; ++f) {
@@ -350,6 +349,16 @@ mdc_status mdc__write_stl(const mdc_mesh *m, mdc_format format, const mdc__wopts
         mdc__out_str(o, "endsolid libmeshdecomp\n");
         return MDC_OK;
     }
+    /* A coordinate that rounds beyond the largest float would be written
+     * as infinity, which no reader (ours included) accepts: refuse the
+     * mesh before anything reaches the sink. */
+    for (size_t i = 0; i < 3 * m->nf; ++i)
+        for (int k = 0; k < 3; ++k)
+            if (fabs(m->pos[3 * (size_t)m->tri[i] + k]) >= 0x1.ffffffp127)
+                return mdc__fail(diag, MDC_ERROR_INVALID_ARGUMENT, MDC_DIAG_NONE, MDC_DIAG_NONE, i / 3,
+                                 "vertex %u has the coordinate %g, beyond the range of the 32-bit floats "
+                                 "of binary STL (write ASCII STL, PLY, OBJ or OFF)",
+                                 (unsigned)m->tri[i], m->pos[3 * (size_t)m->tri[i] + k]);
     {
         /* the header must not begin with "solid", or readers that trust
          * the word would take the file for ASCII */
