@@ -128,3 +128,11 @@ if(TARGET meshdecomp_cli AND TARGET meshinfo)
     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_meshdecomp.cmake)
   set_tests_properties(meshdecomp_program PROPERTIES TIMEOUT 120)
 endif()
+
+# ---- robustness (issue 7, docs/robustness.md) ----
+# The fuzz targets with a replay main(), each replaying its seed corpus and
+# past findings; with MDC_BUILD_FUZZERS the top level builds them as
+# libFuzzer targets instead (and registers the same tests).
+if(NOT MDC_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
