@@ -75,6 +75,7 @@ set(MDC_SOURCES
   src/branches.c
   src/sweep.c
   src/components.c
+  src/split.c
   src/decompose.c
   src/render.c
   src/png.c

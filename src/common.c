@@ -4,6 +4,8 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <float.h>
+#include <math.h>
 #include <string.h>
 #include <time.h>
 
@@ -232,4 +234,41 @@ double mdc__now(void)
     struct timespec ts;
     if (timespec_get(&ts, TIME_UTC) != TIME_UTC) return 0.0;
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double cross_half_norm(const double *u, const double *v)
+{
+    double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2], z = u[0] * v[1] - u[1] * v[0];
+    return 0.5 * sqrt(x * x + y * y + z * z);
+}
+
+double mdc__tri_area(const double *a, const double *b, const double *c)
+{
+    double u[3], v[3], r, m = 0.0, big = 0.0;
+    int e, halved = 0;
+    for (int k = 0; k < 3; ++k) {
+        u[k] = b[k] - a[k];
+        v[k] = c[k] - a[k];
+    }
+    r = cross_half_norm(u, v);
+    /* the plain formula is exact enough between these bounds */
+    if (r > 1e-250 && r < 1e250) return r;
+    for (int k = 0; k < 3; ++k) big = fmax(big, fmax(fabs(a[k]), fmax(fabs(b[k]), fabs(c[k]))));
+    if (!(big <= DBL_MAX)) return r;
+    if (big > 0x1p1020) {
+        /* differences of such coordinates can overflow: halve first */
+        halved = 1;
+        for (int k = 0; k < 3; ++k) {
+            u[k] = b[k] * 0.5 - a[k] * 0.5;
+            v[k] = c[k] * 0.5 - a[k] * 0.5;
+        }
+    }
+    for (int k = 0; k < 3; ++k) m = fmax(m, fmax(fabs(u[k]), fabs(v[k])));
+    if (!(m > 0.0)) return 0.0;
+    (void)frexp(m, &e);
+    for (int k = 0; k < 3; ++k) {
+        u[k] = ldexp(u[k], -e);
+        v[k] = ldexp(v[k], -e);
+    }
+    return ldexp(cross_half_norm(u, v), 2 * e + 2 * halved);
 }

@@ -8,6 +8,7 @@
 #include "sweep.h"
 
 #include "heap.h"
+#include "split.h"
 
 #include <float.h>
 #include <math.h>
@@ -26,7 +27,8 @@ typedef struct cstate {
     uint32_t *head;     /* first triangle of each component root */
     uint32_t *tail;
     uint32_t *next;     /* nf: next triangle of the same component */
-    double *area;       /* per component root (mesh units) */
+    double *area;       /* per component root (normalized frame) */
+    double *part_area;  /* per part of the mesh (normalized frame) */
     uint32_t *part;     /* per component */
 } cstate;
 
@@ -51,9 +53,11 @@ static double tri_area(const double *pos, const uint32_t *tv)
     return 0.5 * sqrt(x * x + y * y + z * z);
 }
 
-static double edge_len(const mdc_mesh *m, uint32_t e)
+/* Lengths and areas that decisions rest on are taken in the normalized
+ * frame (d->q), where they neither overflow nor underflow. */
+static double edge_len(const double *q, const mdc_mesh *m, uint32_t e)
 {
-    const double *a = m->pos + 3 * (size_t)m->edge_v[2 * (size_t)e], *b = m->pos + 3 * (size_t)m->edge_v[2 * (size_t)e + 1];
+    const double *a = q + 3 * (size_t)m->edge_v[2 * (size_t)e], *b = q + 3 * (size_t)m->edge_v[2 * (size_t)e + 1];
     double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
     return sqrt(dx * dx + dy * dy + dz * dz);
 }
@@ -89,7 +93,7 @@ static int merge_small(cstate *cs, mdc_decomp *d, double rel)
     mdc__heap_build(&h);
     while (h.size > 0) {
         uint32_t c = mdc__heap_pop(&h, NULL), best = NONE;
-        double bl = -1.0, boundary = 0.0, thr = rel * m->parts[cs->part[c]].area;
+        double bl = -1.0, boundary = 0.0, thr = rel * cs->part_area[cs->part[c]];
         ntouched = 0;
         /* boundary lengths to each neighbouring component */
         for (uint32_t t = cs->head[c]; t != NONE; t = cs->next[t])
@@ -101,7 +105,7 @@ static int merge_small(cstate *cs, mdc_decomp *d, double rel)
                     if (g == t) continue;
                     o = find(cs->parent, d->tri_comp[g]);
                     if (o == c) continue;
-                    if (l < 0) l = edge_len(m, e);
+                    if (l < 0) l = edge_len(d->q, m, e);
                     if (acc[o] == 0.0) touched[ntouched++] = o;
                     acc[o] += l + 1e-300;
                 }
@@ -150,7 +154,8 @@ mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_
     const mdc_mesh *m = d->mesh;
     const size_t nf = m->nf, ninput = m->input_nf;
     cstate cs;
-    uint32_t *stack = NULL, *newid = NULL, *fill = NULL;
+    uint32_t *stack = NULL, *newid = NULL, *fill = NULL, *made = NULL;
+    double *wsum = NULL;
     size_t nsweep = d->ncomp, nleft = 0, nfinal = 0, extra = 0;
     mdc_component_info *comp = NULL;
     mdc_status st = MDC_ERROR_OUT_OF_MEMORY;
@@ -204,7 +209,8 @@ mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_
     cs.next = (uint32_t *)mdc__malloc_array(al, nf ? nf : 1, sizeof(uint32_t));
     cs.area = (double *)mdc__calloc_array(al, cs.nc ? cs.nc : 1, sizeof(double));
     cs.part = (uint32_t *)mdc__malloc_array(al, cs.nc ? cs.nc : 1, sizeof(uint32_t));
-    if (!cs.parent || !cs.head || !cs.tail || !cs.next || !cs.area || !cs.part) goto done;
+    cs.part_area = (double *)mdc__calloc_array(al, m->nparts ? m->nparts : 1, sizeof(double));
+    if (!cs.parent || !cs.head || !cs.tail || !cs.next || !cs.area || !cs.part || !cs.part_area) goto done;
     for (size_t c = 0; c < cs.nc; ++c) {
         cs.parent[c] = (uint32_t)c;
         cs.head[c] = cs.tail[c] = NONE;
@@ -215,7 +221,9 @@ mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_
         cs.next[t] = cs.head[c];
         cs.head[c] = (uint32_t)t;
         if (cs.tail[c] == NONE) cs.tail[c] = (uint32_t)t;
-        cs.area[c] += tri_area(m->pos, m->tri + 3 * t);
+        double a = tri_area(d->q, m->tri + 3 * t);
+        cs.area[c] += a;
+        cs.part_area[m->face_part[t]] += a;
         cs.part[c] = m->face_part[t];
     }
     if (mdc__report(prog, MDC_STAGE_COMPONENTS, 0.3)) {
@@ -232,6 +240,12 @@ mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_
     newid = (uint32_t *)mdc__malloc_array(al, cs.nc ? cs.nc : 1, sizeof(uint32_t));
     if (!newid) goto done;
     memset(newid, 0xff, (cs.nc ? cs.nc : 1) * sizeof(uint32_t));
+    if (d->params.split_cut_triangles) {
+        /* the split needs to know which sweep cut made each triangle's component */
+        made = (uint32_t *)mdc__malloc_array(al, nf ? nf : 1, sizeof(uint32_t));
+        if (!made) goto done;
+        if (nf) memcpy(made, d->tri_comp, nf * sizeof(uint32_t));
+    }
     for (size_t t = 0; t < nf; ++t) {
         uint32_t r = find(cs.parent, d->tri_comp[t]);
         if (newid[r] == NONE) newid[r] = (uint32_t)nfinal++;
@@ -247,7 +261,8 @@ mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_
     d->comp_off = (uint32_t *)mdc__calloc_array(al, nfinal + extra + 1, sizeof(uint32_t));
     d->comp_faces = (uint32_t *)mdc__malloc_array(al, ninput ? ninput : 1, sizeof(uint32_t));
     fill = (uint32_t *)mdc__malloc_array(al, nfinal + extra + 1, sizeof(uint32_t));
-    if (!comp || !d->labels || !d->comp_off || !d->comp_faces || !fill) goto done;
+    wsum = (double *)mdc__calloc_array(al, nfinal + extra, sizeof(double));
+    if (!comp || !d->labels || !d->comp_off || !d->comp_faces || !fill || !wsum) goto done;
     for (size_t c = 0; c < cs.nc; ++c) {
         uint32_t r = find(cs.parent, (uint32_t)c), id = newid[r];
         if (r != c || id == NONE) continue;
@@ -272,14 +287,18 @@ mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_
         d->comp_off[id + 1]++;
         comp[id].faces++;
     }
+    /* areas in mesh units; centroids weighted by normalized areas, which
+     * stay finite whatever the mesh's size */
     for (size_t t = 0; t < nf; ++t) {
-        mdc_component_info *x = &comp[newid[d->tri_comp[t]]];
+        uint32_t id = newid[d->tri_comp[t]];
+        mdc_component_info *x = &comp[id];
         const uint32_t *tv = m->tri + 3 * t;
-        double a = tri_area(m->pos, tv);
-        x->area += a;
+        double aq = tri_area(d->q, tv);
+        x->area += mdc__tri_area(m->pos + 3 * (size_t)tv[0], m->pos + 3 * (size_t)tv[1], m->pos + 3 * (size_t)tv[2]);
+        wsum[id] += aq;
         for (int k = 0; k < 3; ++k) {
-            double cen = (m->pos[3 * (size_t)tv[0] + k] + m->pos[3 * (size_t)tv[1] + k] + m->pos[3 * (size_t)tv[2] + k]) / 3.0;
-            x->centroid[k] += a * cen;
+            double cen = (d->q[3 * (size_t)tv[0] + k] + d->q[3 * (size_t)tv[1] + k] + d->q[3 * (size_t)tv[2] + k]) / 3.0;
+            x->centroid[k] += aq * cen;
             for (int j = 0; j < 3; ++j) {
                 double v = m->pos[3 * (size_t)tv[j] + k];
                 if (v < x->bbox_min[k]) x->bbox_min[k] = v;
@@ -288,16 +307,32 @@ mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_
         }
     }
     for (size_t c = 0; c < nfinal + extra; ++c) {
+        double cq[3];
         comp[c].struct_size = sizeof comp[c];
-        for (int k = 0; k < 3; ++k) {
-            if (comp[c].area > 0) comp[c].centroid[k] /= comp[c].area;
+        for (int k = 0; k < 3; ++k)
             if (comp[c].bbox_min[k] > comp[c].bbox_max[k]) comp[c].bbox_min[k] = comp[c].bbox_max[k] = 0.0;
+        if (wsum[c] > 0.0) {
+            for (int k = 0; k < 3; ++k) cq[k] = comp[c].centroid[k] / wsum[c];
+            mdc__frame_unapply(&d->frame, cq, comp[c].centroid);
+            /* rounding must not put it outside the box */
+            for (int k = 0; k < 3; ++k) {
+                if (comp[c].centroid[k] < comp[c].bbox_min[k]) comp[c].centroid[k] = comp[c].bbox_min[k];
+                if (comp[c].centroid[k] > comp[c].bbox_max[k]) comp[c].centroid[k] = comp[c].bbox_max[k];
+            }
+        } else {
+            for (int k = 0; k < 3; ++k)
+                comp[c].centroid[k] = comp[c].bbox_min[k] * 0.5 + comp[c].bbox_max[k] * 0.5;
         }
     }
     for (size_t c = 0; c < nfinal + extra; ++c) d->comp_off[c + 1] += d->comp_off[c];
     memcpy(fill, d->comp_off, (nfinal + extra + 1) * sizeof(uint32_t));
     for (size_t f = 0; f < ninput; ++f) d->comp_faces[fill[d->labels[f]]++] = (uint32_t)f;
     for (size_t t = 0; t < nf; ++t) d->tri_comp[t] = newid[d->tri_comp[t]];
+    if (made) {
+        st = mdc__split_cut_triangles(d, made, d->tri_comp, diag);
+        if (st != MDC_OK) goto done;
+        st = MDC_ERROR_OUT_OF_MEMORY;
+    }
 
     mdc__free(al, d->comp);
     d->comp = comp;
@@ -307,16 +342,20 @@ mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_
 done:
     mdc__free(al, stack);
     mdc__free(al, newid);
+    mdc__free(al, made);
     mdc__free(al, fill);
+    mdc__free(al, wsum);
     mdc__free(al, comp);
     mdc__free(al, cs.parent);
     mdc__free(al, cs.head);
     mdc__free(al, cs.tail);
     mdc__free(al, cs.next);
     mdc__free(al, cs.area);
+    mdc__free(al, cs.part_area);
     mdc__free(al, cs.part);
     if (st == MDC_ERROR_CANCELLED) return mdc__fail_simple(diag, st, "cancelled by the progress callback");
-    if (st != MDC_OK) return mdc__fail_simple(diag, st, "out of memory building the components");
+    if (st == MDC_ERROR_OUT_OF_MEMORY) return mdc__fail_simple(diag, st, "out of memory building the components");
+    if (st != MDC_OK) return st; /* the split said why */
     (void)mdc__report(prog, MDC_STAGE_COMPONENTS, 1.0);
     return MDC_OK;
 }

@@ -38,6 +38,7 @@
  * paid for once. */
 #include "contract.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -195,6 +196,9 @@ static uint64_t edge_key(const cstate *s, uint32_t e)
      * rescaled copies of a mesh) tie exactly, and ties break by edge id */
     float len = (float)sqrt(dx * dx + dy * dy + dz * dz);
     uint32_t bits;
+    /* positions are normalized and finite; should that ever fail, a NaN's
+     * sign bit must not pick a bucket past the last */
+    if (!(len <= FLT_MAX)) len = FLT_MAX;
     memcpy(&bits, &len, sizeof bits);
     return ((uint64_t)bits << 32) | e;
 }
@@ -859,6 +863,128 @@ static double farthest2(const mdc_mesh *m, const double *q, const mdc__skel *r,
     return best;
 }
 
+/* Triangles with a repeated vertex (kept only when the mesh was not
+ * cleaned) took no part in contraction. Each joins the ATL of a triangle it
+ * shares a vertex with, reached breadth-first from the triangles that have
+ * one (through vertices, in triangle order); a part made only of such
+ * triangles gets a skeletal edge of its own, of length 0, at its first
+ * vertex. So every kept triangle lies in exactly one ATL. */
+static int adopt_degenerate(const mdc__alloc *al, const mdc_mesh *m, const double *q, mdc__skel *r)
+{
+    const size_t nv = m->nv, nf = m->nf;
+    uint32_t *vlab = NULL, *queue = NULL, *first = NULL;
+    size_t head = 0, tail = 0, extra = 0, missing = 0;
+    int ok = 0;
+    for (size_t t = 0; t < nf; ++t) missing += r->tri_edge[t] == NONE;
+    if (missing == 0) return 1;
+    vlab = (uint32_t *)mdc__malloc_array(al, nv ? nv : 1, sizeof(uint32_t));
+    queue = (uint32_t *)mdc__malloc_array(al, nv ? nv : 1, sizeof(uint32_t));
+    first = (uint32_t *)mdc__malloc_array(al, missing, sizeof(uint32_t));
+    if (!vlab || !queue || !first) goto done;
+    memset(vlab, 0xff, (nv ? nv : 1) * sizeof(uint32_t));
+    for (int pass = 0; pass < 2; ++pass) {
+        /* pass 0 spreads from the contracted triangles; pass 1 seeds one new
+         * edge per part that has none */
+        for (size_t t0 = 0; t0 < nf; ++t0) {
+            const uint32_t *tv = m->tri + 3 * t0;
+            if (pass == 0) {
+                if (r->tri_edge[t0] == NONE) continue;
+                for (int k = 0; k < 3; ++k)
+                    if (vlab[tv[k]] == NONE) {
+                        vlab[tv[k]] = r->tri_edge[t0];
+                        queue[tail++] = tv[k];
+                    }
+                continue;
+            }
+            if (r->tri_edge[t0] != NONE) continue;
+            /* a new edge, numbered after the skeletal ones for now */
+            first[extra] = tv[0];
+            vlab[tv[0]] = (uint32_t)(r->ne + extra);
+            queue[tail++] = tv[0];
+            ++extra;
+            while (head < tail) {
+                uint32_t v = queue[head++];
+                for (uint32_t i = m->vert_face_off[v]; i < m->vert_face_off[v + 1]; ++i) {
+                    uint32_t g = m->vert_face[i];
+                    if (r->tri_edge[g] != NONE) continue;
+                    r->tri_edge[g] = vlab[v];
+                    for (int k = 0; k < 3; ++k) {
+                        uint32_t u = m->tri[3 * (size_t)g + k];
+                        if (vlab[u] == NONE) {
+                            vlab[u] = vlab[v];
+                            queue[tail++] = u;
+                        }
+                    }
+                }
+            }
+        }
+        while (head < tail) {
+            uint32_t v = queue[head++];
+            for (uint32_t i = m->vert_face_off[v]; i < m->vert_face_off[v + 1]; ++i) {
+                uint32_t g = m->vert_face[i];
+                if (r->tri_edge[g] != NONE) continue;
+                r->tri_edge[g] = vlab[v];
+                for (int k = 0; k < 3; ++k) {
+                    uint32_t u = m->tri[3 * (size_t)g + k];
+                    if (vlab[u] == NONE) {
+                        vlab[u] = vlab[v];
+                        queue[tail++] = u;
+                    }
+                }
+            }
+        }
+    }
+    if (extra > 0) {
+        /* room for the new edges between the skeletal and the virtual ones,
+         * and two skeleton vertices each */
+        const size_t ne2 = r->ne + extra, nn2 = r->nn + 2 * extra, nsk = r->nskel;
+        double *np = (double *)mdc__realloc_array(al, r->npos, nn2, 3 * sizeof(double));
+        uint32_t *npart, *ev, *off;
+        double *area;
+        if (!np) goto done;
+        r->npos = np;
+        npart = (uint32_t *)mdc__realloc_array(al, r->npart, nn2, sizeof(uint32_t));
+        if (!npart) goto done;
+        r->npart = npart;
+        ev = (uint32_t *)mdc__realloc_array(al, r->ev, ne2, 2 * sizeof(uint32_t));
+        if (!ev) goto done;
+        r->ev = ev;
+        off = (uint32_t *)mdc__realloc_array(al, r->atl_off, ne2 + 1, sizeof(uint32_t));
+        if (!off) goto done;
+        r->atl_off = off;
+        area = (double *)mdc__realloc_array(al, r->atl_area, ne2, sizeof(double));
+        if (!area) goto done;
+        r->atl_area = area;
+        memset(r->atl_off, 0, (ne2 + 1) * sizeof(uint32_t));
+        memset(r->atl_area, 0, ne2 * sizeof(double));
+        memmove(r->ev + 2 * (nsk + extra), r->ev + 2 * nsk, 2 * (r->ne - nsk) * sizeof(uint32_t));
+        for (size_t x = 0; x < extra; ++x) {
+            const size_t a = r->nn + 2 * x;
+            uint32_t part = m->face_part[m->vert_face[m->vert_face_off[first[x]]]];
+            memcpy(r->npos + 3 * a, q + 3 * (size_t)first[x], 3 * sizeof(double));
+            memcpy(r->npos + 3 * (a + 1), q + 3 * (size_t)first[x], 3 * sizeof(double));
+            r->npart[a] = r->npart[a + 1] = part;
+            r->ev[2 * (nsk + x)] = (uint32_t)a;
+            r->ev[2 * (nsk + x) + 1] = (uint32_t)(a + 1);
+        }
+        /* renumber: new edges follow the skeletal ones, virtual ones move up */
+        for (size_t t = 0; t < nf; ++t) {
+            uint32_t e = r->tri_edge[t];
+            if (e >= r->ne) r->tri_edge[t] = (uint32_t)(nsk + (e - r->ne));
+            else if (e >= nsk) r->tri_edge[t] = (uint32_t)(e + extra); /* never: virtual ATLs are empty */
+        }
+        r->nn = nn2;
+        r->ne = ne2;
+        r->nskel = nsk + extra;
+    }
+    ok = 1;
+done:
+    mdc__free(al, vlab);
+    mdc__free(al, queue);
+    mdc__free(al, first);
+    return ok;
+}
+
 /* Re-centres the skeleton vertices that lie on a tube. Midpoint contraction
  * leaves a frozen vertex wherever the last collapses happened to put it,
  * which can be off the tube's axis by a good part of the radius. For a
@@ -1036,6 +1162,7 @@ mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *
     state_free(&s);
     memset(&s, 0, sizeof s);
     s.al = al;
+    if (!adopt_degenerate(al, m, q, &r)) goto fail;
     for (size_t t = 0; t < m->nf; ++t)
         if (r.tri_edge[t] != NONE) {
             r.atl_off[r.tri_edge[t] + 1]++;

@@ -16,9 +16,10 @@ typedef struct mdc__skel {
     uint32_t *ev;       /* 2 * ne skeleton vertex indices */
     uint32_t *atl_off;  /* ne + 1; virtual edges have empty lists */
     uint32_t *atl;      /* kept triangle indices, increasing per edge */
-    uint32_t *tri_edge; /* nf: the edge whose ATL holds each triangle, or
-                           UINT32_MAX for triangles with a repeated vertex
-                           (possible only when the mesh was not cleaned) */
+    uint32_t *tri_edge; /* nf: the edge whose ATL holds each triangle
+                           (triangles with a repeated vertex, possible only
+                           when the mesh was not cleaned, join a neighbour's:
+                           see adopt_degenerate) */
     double *atl_area;   /* ne: surface area of each ATL */
     uint64_t contractions;
     size_t peak_bytes;  /* working memory the stage held at its peak */

@@ -9,6 +9,11 @@ typedef struct mdc__sweeps {
     uint32_t *sample_off;      /* nb + 1 */
     mdc_sweep_sample *samples; /* in the mesh's coordinates */
     size_t nsamples;
+    /* The plane that closed each component the sweep cut out (the first
+     * ncut components): point and normal, 6 doubles each, in the
+     * normalized frame; the normal points away from the component. */
+    double *cut_plane;
+    size_t ncut;
 } mdc__sweeps;
 
 struct mdc_decomp {
@@ -40,14 +45,13 @@ struct mdc_decomp {
     uint32_t *comp_off;     /* ncomp + 1 */
     uint32_t *comp_faces;   /* input faces */
     mdc_component_info *comp;
-};
 
-/* Converts a normalized-frame point back to mesh coordinates. */
-static inline void mdc__frame_unapply(const mdc__frame *fr, const double *q, double *p)
-{
-    p[0] = q[0] / fr->scale + fr->center[0];
-    p[1] = q[1] / fr->scale + fr->center[1];
-    p[2] = q[2] / fr->scale + fr->center[2];
-}
+    /* split_cut_triangles: the mesh with cut triangles split (split.c) */
+    size_t split_nv, split_nf;
+    double *split_pos;      /* 3 * split_nv, mesh coordinates */
+    uint32_t *split_tri;    /* 3 * split_nf */
+    uint32_t *split_label;  /* split_nf */
+    uint32_t *split_face;   /* split_nf: input face */
+};
 
 #endif /* MDC_DECOMP_H */

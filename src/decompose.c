@@ -85,6 +85,11 @@ void mdc_decomp_free(mdc_decomp *d)
     mdc__branches_free(&al, &d->br);
     mdc__free(&al, d->sw.sample_off);
     mdc__free(&al, d->sw.samples);
+    mdc__free(&al, d->sw.cut_plane);
+    mdc__free(&al, d->split_pos);
+    mdc__free(&al, d->split_tri);
+    mdc__free(&al, d->split_label);
+    mdc__free(&al, d->split_face);
     mdc__free(&al, d->tri_comp);
     mdc__free(&al, d->labels);
     mdc__free(&al, d->comp_off);
@@ -218,7 +223,7 @@ fail:
 
 /* ---- accessors ----------------------------------------------------------- */
 
-size_t mdc_decomp_component_count(const mdc_decomp *d) { return d ? d->ncomp : 0; }
+size_t mdc_decomp_component_count(const mdc_decomp *d) { return d && d->labels ? d->ncomp : 0; }
 
 const uint32_t *mdc_decomp_face_labels(const mdc_decomp *d) { return d ? d->labels : NULL; }
 
@@ -242,6 +247,24 @@ mdc_status mdc_decomp_get_component(const mdc_decomp *d, size_t c, mdc_component
     full = d->comp[c];
     full.struct_size = n;
     memcpy(info, &full, n);
+    return MDC_OK;
+}
+
+mdc_status mdc_decomp_get_split_mesh(const mdc_decomp *d, mdc_split_mesh *out)
+{
+    mdc_split_mesh full;
+    size_t n;
+    if (!d || !out || !d->split_tri) return MDC_ERROR_INVALID_ARGUMENT;
+    n = out->struct_size;
+    if (n < sizeof(size_t) || n > sizeof full) return MDC_ERROR_STRUCT_SIZE;
+    full.struct_size = n;
+    full.vertex_count = d->split_nv;
+    full.positions = d->split_pos;
+    full.triangle_count = d->split_nf;
+    full.triangles = d->split_tri;
+    full.labels = d->split_label;
+    full.input_faces = d->split_face;
+    memcpy(out, &full, n);
     return MDC_OK;
 }
 
@@ -286,8 +309,8 @@ mdc_status mdc_decomp_get_branch(const mdc_decomp *d, size_t b, mdc_branch_info 
     full.part = d->br.part[b];
     full.round = d->br.round[b];
     full.twin = d->br.twin[b];
-    full.weight = d->br.weight[b] / (d->frame.scale * d->frame.scale);
-    full.length = d->br.length[b] / d->frame.scale;
+    full.weight = mdc__frame_area(&d->frame, d->br.weight[b]);
+    full.length = mdc__frame_length(&d->frame, d->br.length[b]);
     memcpy(info, &full, n);
     return MDC_OK;
 }

@@ -99,6 +99,12 @@ mdc_status mdc__params_copy(void *defaults, size_t full_size, const void *src,
  * depend on it). */
 double mdc__now(void);
 
+/* Area of the triangle (a, b, c), right for any finite coordinates: where
+ * the plain cross product would underflow or overflow, the triangle is
+ * scaled by a power of two first (the result may still be 0 or infinite
+ * when the area itself lies beyond the double range). */
+double mdc__tri_area(const double *a, const double *b, const double *c);
+
 /* Deterministic 64-bit mixing hash. */
 static inline uint64_t mdc__hash64(uint64_t x)
 {

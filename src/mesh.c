@@ -68,9 +68,9 @@ void mdc__frame_of(const double *pos, size_t n, mdc__frame *fr)
     }
     if (half > 0.0 && half <= DBL_MAX) {
         (void)frexp(half, &e);
-        fr->scale = ldexp(1.0, -e);
+        fr->exp = e;
     } else {
-        fr->scale = 1.0;
+        fr->exp = 0;
     }
 }
 
@@ -314,11 +314,7 @@ void mdc_mesh_free(mdc_mesh *mesh)
 
 static double tri_area(const double *pos, const uint32_t *t)
 {
-    const double *a = pos + 3 * t[0], *b = pos + 3 * t[1], *c = pos + 3 * t[2];
-    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-    double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2], z = u[0] * v[1] - u[1] * v[0];
-    return 0.5 * sqrt(x * x + y * y + z * z);
+    return mdc__tri_area(pos + 3 * (size_t)t[0], pos + 3 * (size_t)t[1], pos + 3 * (size_t)t[2]);
 }
 
 /* ---- adjacency ----------------------------------------------------------- */
@@ -526,8 +522,16 @@ static mdc_status build_adjacency(mdc_mesh *m, mdc_diag *diag)
                 if (x != y) lpar[x > y ? x : y] = x < y ? x : y;
             }
             if (w >= v) {
-                /* v is the smaller end: the edge is made here */
-                uint32_t c = (uint32_t)(j - i);
+                /* v is the smaller end: the edge is made here. A triangle
+                 * with a repeated vertex can list it twice (entries are
+                 * sorted by triangle within the edge): count triangles. */
+                uint32_t c = 1;
+                size_t i2 = j;
+                for (size_t k = i + 1; k < j; ++k)
+                    if (nb[k].t != nb[k - 1].t) {
+                        if (c == 1) i2 = k;
+                        ++c;
+                    }
                 if (ne == cap_e) {
                     size_t nc = cap_e + cap_e / 2;
                     uint32_t *a1 = (uint32_t *)mdc__realloc_array(al, m->edge_v, nc, 2 * sizeof(uint32_t));
@@ -550,10 +554,9 @@ static mdc_status build_adjacency(mdc_mesh *m, mdc_diag *diag)
                         /* two triangles: consistent when they run the edge
                          * oppositely; either way it fixes their relative
                          * orientation */
-                        uint8_t same = (uint8_t)((nb[i].ek & 1u) == (nb[i + 1].ek & 1u));
+                        uint8_t same = (uint8_t)((nb[i].ek & 1u) == (nb[i2].ek & 1u));
                         if (same) m->stats.inconsistent_edges++;
-                        if (nb[i].t != nb[i + 1].t && !pf_union(fpar, fpty, nb[i].t, nb[i + 1].t, same))
-                            fbad[nb[i].t] = 1;
+                        if (!pf_union(fpar, fpty, nb[i].t, nb[i2].t, same)) fbad[nb[i].t] = 1;
                     }
                 }
                 ++ne;
@@ -763,7 +766,9 @@ mdc_status mdc__mesh_build(const mdc__alloc *al, const mdc_mesh_params *params,
         }
         tol = params->weld_tolerance * dn;
         if (params->weld_tolerance < 1e-15) tol = 0.0;
-        if (!weld(al, q, nv, used, tol, rep)) goto fail;
+        /* tolerance 0 compares the positions as given: the frame's rounding
+         * could make two points apart equal */
+        if (!weld(al, tol > 0.0 ? q : pos, nv, used, tol, rep)) goto fail;
         for (size_t v = 0; v < nv; ++v)
             if (used[v] && rep[v] != v) m->stats.welded_vertices++;
 

@@ -5,6 +5,8 @@
 
 #include "internal.h"
 
+#include <math.h>
+
 typedef struct mdc__part {
     uint64_t triangles, vertices, edges;
     int64_t euler;
@@ -61,10 +63,12 @@ mdc_status mdc__mesh_params_resolve(mdc_mesh_params *dst, const mdc_mesh_params 
                                     mdc_diag *diag);
 
 /* A frame that maps positions into [-1, 1]^3 without overflow or loss of
- * scale invariance: q = (p - center) * scale, scale a power of two. */
+ * scale invariance: q = (p - center) * 2^-exp. The power of two is applied
+ * with ldexp, never stored as a factor: a mesh a few subnormals wide needs
+ * 2^1062, which no double holds. */
 typedef struct mdc__frame {
     double center[3];
-    double scale;
+    int exp;
 } mdc__frame;
 
 /* Computes the frame of the bounding box of n points (3 doubles each). */
@@ -72,9 +76,21 @@ void mdc__frame_of(const double *pos, size_t n, mdc__frame *fr);
 
 static inline void mdc__frame_apply(const mdc__frame *fr, const double *p, double *q)
 {
-    q[0] = (p[0] - fr->center[0]) * fr->scale;
-    q[1] = (p[1] - fr->center[1]) * fr->scale;
-    q[2] = (p[2] - fr->center[2]) * fr->scale;
+    q[0] = ldexp(p[0] - fr->center[0], -fr->exp);
+    q[1] = ldexp(p[1] - fr->center[1], -fr->exp);
+    q[2] = ldexp(p[2] - fr->center[2], -fr->exp);
 }
+
+/* A normalized-frame point back in mesh coordinates. */
+static inline void mdc__frame_unapply(const mdc__frame *fr, const double *q, double *p)
+{
+    p[0] = ldexp(q[0], fr->exp) + fr->center[0];
+    p[1] = ldexp(q[1], fr->exp) + fr->center[1];
+    p[2] = ldexp(q[2], fr->exp) + fr->center[2];
+}
+
+/* A normalized-frame length and area in mesh units. */
+static inline double mdc__frame_length(const mdc__frame *fr, double x) { return ldexp(x, fr->exp); }
+static inline double mdc__frame_area(const mdc__frame *fr, double a) { return ldexp(a, 2 * fr->exp); }
 
 #endif /* MDC_MESH_H */

@@ -68,10 +68,7 @@ static void build_geom(const mdc_mesh *m, geom *g)
     for (size_t f = 0; f < m->nf; ++f) {
         const double *a = p + 3 * m->tri[3 * f], *b = p + 3 * m->tri[3 * f + 1],
                      *c = p + 3 * m->tri[3 * f + 2];
-        double u0 = b[0] - a[0], u1 = b[1] - a[1], u2 = b[2] - a[2];
-        double v0 = c[0] - a[0], v1 = c[1] - a[1], v2 = c[2] - a[2];
-        double x = u1 * v2 - u2 * v1, y = u2 * v0 - u0 * v2, z = u0 * v1 - u1 * v0;
-        double ar = 0.5 * sqrt(x * x + y * y + z * z);
+        double ar = mdc__tri_area(a, b, c);
         g->area[f] = ar;
         a_sum += ar;
         cx += ar * (a[0] + b[0] + c[0]) / 3.0;

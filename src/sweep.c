@@ -480,6 +480,7 @@ typedef struct sstate {
     /* components */
     uint32_t *comp_branch;
     double *comp_t0, *comp_t1;
+    double *comp_plane;   /* 6 per component: the closing plane's point, normal */
     size_t ncomp, ccomp;
     /* all samples, for the handle */
     mdc__buf all;
@@ -889,7 +890,7 @@ static double median_of(sstate *s, const double *v, size_t n)
     return med;
 }
 
-static int add_component(sstate *s, uint32_t branch, double t0, double t1)
+static int add_component(sstate *s, uint32_t branch, double t0, double t1, uint32_t cut)
 {
     if (s->ncomp == s->ccomp) {
         size_t c = s->ccomp, cc;
@@ -899,8 +900,12 @@ static int add_component(sstate *s, uint32_t branch, double t0, double t1)
         if (!grow(s->al, (void **)&s->comp_t0, &cc, s->ncomp + 1, sizeof(double))) return 0;
         cc = c;
         if (!grow(s->al, (void **)&s->comp_t1, &cc, s->ncomp + 1, sizeof(double))) return 0;
+        cc = c;
+        if (!grow(s->al, (void **)&s->comp_plane, &cc, s->ncomp + 1, 6 * sizeof(double))) return 0;
         s->ccomp = cc;
     }
+    memcpy(s->comp_plane + 6 * s->ncomp, s->sp + 3 * (size_t)cut, 3 * sizeof(double));
+    memcpy(s->comp_plane + 6 * s->ncomp + 3, s->sn + 3 * (size_t)cut, 3 * sizeof(double));
     s->comp_branch[s->ncomp] = branch;
     s->comp_t0[s->ncomp] = t0;
     s->comp_t1[s->ncomp] = t1;
@@ -1137,7 +1142,7 @@ static int extract(sstate *s, uint32_t b, double *scratch_d, uint32_t *cuts, uin
             }
         }
         if (count == 0) continue;
-        if (!add_component(s, b, s->st[prev], s->st[c])) return 0;
+        if (!add_component(s, b, s->st[prev], s->st[c], c)) return 0;
         prev = c;
     }
     /* A branch that ran into a larger part left a limb at its junction:
@@ -1161,15 +1166,15 @@ static int save_samples(sstate *s, const uint32_t *crit)
         mdc_sweep_sample smp;
         double dir[3];
         memset(&smp, 0, sizeof smp);
-        smp.t = s->st[i] / d->frame.scale;
+        smp.t = mdc__frame_length(&d->frame, s->st[i]);
         if (d->params.measure == MDC_MEASURE_AREA) {
-            smp.f = s->sf[i] / (d->frame.scale * d->frame.scale);
-            smp.f_smooth = s->sfs[i] / (d->frame.scale * d->frame.scale);
-            smp.f_other = s->sf2[i] / d->frame.scale;
+            smp.f = mdc__frame_area(&d->frame, s->sf[i]);
+            smp.f_smooth = mdc__frame_area(&d->frame, s->sfs[i]);
+            smp.f_other = mdc__frame_length(&d->frame, s->sf2[i]);
         } else {
-            smp.f = s->sf[i] / d->frame.scale;
-            smp.f_smooth = s->sfs[i] / d->frame.scale;
-            smp.f_other = s->sf2[i] / (d->frame.scale * d->frame.scale);
+            smp.f = mdc__frame_length(&d->frame, s->sf[i]);
+            smp.f_smooth = mdc__frame_length(&d->frame, s->sfs[i]);
+            smp.f_other = mdc__frame_area(&d->frame, s->sf2[i]);
         }
         smp.h = s->sh[i];
         smp.gap = s->sg[i];
@@ -1188,7 +1193,7 @@ static void sstate_free(sstate *s)
     void *a[] = {s->stamp, s->front_at, s->state, s->nbelow, s->valid, s->area, s->secstamp,
                  s->segs, s->front.v, s->nfront.v, s->stack.v, s->visited.v, s->st,
                  s->sf, s->sf2, s->sg, s->sp, s->sn, s->sfs, s->sh, s->comp_branch, s->comp_t0,
-                 s->comp_t1, s->limb, s->fork_at, s->fork_size, s->vd_id, s->vd, s->tnorm};
+                 s->comp_t1, s->comp_plane, s->limb, s->fork_at, s->fork_size, s->vd_id, s->vd, s->tnorm};
     for (size_t i = 0; i < sizeof a / sizeof a[0]; ++i) mdc__free(al, a[i]);
     mdc__buf_free(al, &s->all);
 }
@@ -1271,9 +1276,12 @@ mdc_status mdc__sweep_all(mdc_decomp *d, const mdc__progress *prog, mdc_diag *di
     if (!d->comp) goto done;
     for (size_t c = 0; c < s.ncomp; ++c) {
         d->comp[c].branch = s.comp_branch[c];
-        d->comp[c].t_begin = s.comp_t0[c] / d->frame.scale;
-        d->comp[c].t_end = s.comp_t1[c] / d->frame.scale;
+        d->comp[c].t_begin = mdc__frame_length(&d->frame, s.comp_t0[c]);
+        d->comp[c].t_end = mdc__frame_length(&d->frame, s.comp_t1[c]);
     }
+    d->sw.ncut = s.ncomp;
+    d->sw.cut_plane = s.comp_plane;
+    s.comp_plane = NULL;
     st = MDC_OK;
 done:
     mdc__free(al, scratch_d);

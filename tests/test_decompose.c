@@ -324,6 +324,215 @@ TEST(labels_cover_dropped_faces)
     }
 }
 
+static double tri_area3(const double *p, const uint32_t *t)
+{
+    const double *a = p + 3 * (size_t)t[0], *b = p + 3 * (size_t)t[1], *c = p + 3 * (size_t)t[2];
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    double x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2], z = u[0] * w[1] - u[1] * w[0];
+    return 0.5 * sqrt(x * x + y * y + z * z);
+}
+
+/* Share of the split mesh's label-boundary edges whose two ends lie on a
+ * plane where the sweep cut (within tol). */
+static double boundary_on_planes(const mdc_decomp *d, const double *pos, size_t nv, const uint32_t *tri,
+                                 const uint32_t *lab, size_t nf, double tol)
+{
+    mdc_mesh *sm = NULL;
+    const uint32_t *eoff, *etri, *edges;
+    size_t on = 0, all = 0;
+    mdc_mesh_params mp;
+    MDC_MESH_PARAMS_INIT(&mp);
+    mp.cleanup = 0;
+    if (mdc_mesh_create(pos, MDC_FLOAT64, nv, 0, tri, nf, &mp, &sm, NULL) != MDC_OK) return -1.0;
+    etri = mdc_mesh_edge_triangles(sm, &eoff);
+    edges = mdc_mesh_edges(sm);
+    for (size_t e = 0; e < mdc_mesh_edge_count(sm); ++e) {
+        const uint32_t *ef = etri + eoff[e], *ev = edges + 2 * e;
+        int hit = 0;
+        if (eoff[e + 1] - eoff[e] != 2 || lab[ef[0]] == lab[ef[1]]) continue;
+        ++all;
+        for (size_t b = 0; b < mdc_decomp_branch_count(d) && !hit; ++b) {
+            size_t ns;
+            const mdc_sweep_sample *s = mdc_decomp_sweep_samples(d, b, &ns);
+            for (size_t i = 0; i < ns && !hit; ++i) {
+                int both = 1;
+                if (!s[i].critical) continue;
+                for (int k = 0; k < 2; ++k) {
+                    const double *x = pos + 3 * (size_t)ev[k];
+                    double dd = (x[0] - s[i].point[0]) * s[i].normal[0] + (x[1] - s[i].point[1]) * s[i].normal[1] +
+                                (x[2] - s[i].point[2]) * s[i].normal[2];
+                    if (fabs(dd) > tol) both = 0;
+                }
+                hit = both;
+            }
+        }
+        on += (size_t)hit;
+    }
+    mdc_mesh_free(sm);
+    return all ? (double)on / (double)all : 1.0;
+}
+
+TEST(split_cut_triangles)
+{
+    static const char *names[] = {"step", "dumbbell", "jack4", "animal"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i) {
+        run r;
+        mdc_decomp *d = NULL;
+        mdc_decomp_params dp;
+        mdc_split_mesh sm;
+        mdc_mesh *cut = NULL;
+        mdc_mesh_params mp;
+        mdc_mesh_stats s0, s1;
+        double *piece_area;
+        size_t split_faces = 0, grazed = 0;
+        double on_split, on_plain, diag2 = 0.0;
+        ASSERT_TRUE(run_shape(names[i], 10000, 0, &r));
+        sm.struct_size = sizeof sm;
+        /* not asked for: not there */
+        ASSERT_STATUS(mdc_decomp_get_split_mesh(r.decomp, &sm), MDC_ERROR_INVALID_ARGUMENT);
+        MDC_DECOMP_PARAMS_INIT(&dp);
+        dp.split_cut_triangles = 1;
+        ASSERT_STATUS(mdc_decompose(r.mesh, &dp, &d, NULL), MDC_OK);
+        ASSERT_STATUS(mdc_decomp_get_split_mesh(d, &sm), MDC_OK);
+        /* the per-input-face results do not change */
+        ASSERT_EQ(mdc_decomp_component_count(d), r.components);
+        ASSERT_TRUE(memcmp(mdc_decomp_face_labels(d), mdc_decomp_face_labels(r.decomp),
+                           mdc_mesh_input_face_count(r.mesh) * sizeof(uint32_t)) == 0);
+        /* the mesh's own vertices come first, unchanged */
+        ASSERT_TRUE(sm.vertex_count >= mdc_mesh_vertex_count(r.mesh));
+        ASSERT_TRUE(memcmp(sm.positions, mdc_mesh_positions(r.mesh),
+                           3 * mdc_mesh_vertex_count(r.mesh) * sizeof(double)) == 0);
+        ASSERT_TRUE(sm.triangle_count > mdc_mesh_triangle_count(r.mesh)); /* the planes cut something */
+        /* conforming, same winding, same topology */
+        MDC_MESH_PARAMS_INIT(&mp);
+        mp.cleanup = 0;
+        ASSERT_STATUS(mdc_mesh_create(sm.positions, MDC_FLOAT64, sm.vertex_count, 0, sm.triangles,
+                                      sm.triangle_count, &mp, &cut, NULL),
+                      MDC_OK);
+        s0.struct_size = s1.struct_size = sizeof s0;
+        ASSERT_STATUS(mdc_mesh_get_stats(r.mesh, &s0), MDC_OK);
+        ASSERT_STATUS(mdc_mesh_get_stats(cut, &s1), MDC_OK);
+        ASSERT_EQ(s1.boundary_edges, s0.boundary_edges);
+        ASSERT_EQ(s1.nonmanifold_edges, 0);
+        ASSERT_EQ(s1.inconsistent_edges, 0);
+        ASSERT_EQ(s1.closed_parts, s0.closed_parts);
+        ASSERT_EQ((int64_t)s1.vertices - (int64_t)s1.edges + (int64_t)s1.faces,
+                  (int64_t)s0.vertices - (int64_t)s0.edges + (int64_t)s0.faces);
+        mdc_mesh_free(cut);
+        /* the pieces of each input face cover it exactly; pieces of faces
+         * that were not cut keep the face's label */
+        piece_area = (double *)calloc(mdc_mesh_input_face_count(r.mesh), sizeof(double));
+        ASSERT_TRUE(piece_area != NULL);
+        for (size_t t = 0; t < sm.triangle_count; ++t) {
+            ASSERT_TRUE(sm.input_faces[t] < mdc_mesh_input_face_count(r.mesh));
+            ASSERT_TRUE(sm.labels[t] < mdc_decomp_component_count(d));
+            piece_area[sm.input_faces[t]] += tri_area3(sm.positions, sm.triangles + 3 * t);
+        }
+        for (size_t t = 0; t < mdc_mesh_triangle_count(r.mesh); ++t) {
+            uint32_t f = mdc_mesh_face_map(r.mesh)[t];
+            double a = tri_area3(mdc_mesh_positions(r.mesh), mdc_mesh_triangles(r.mesh) + 3 * t);
+            ASSERT_NEAR(piece_area[f], a, 1e-9 * a + 1e-300);
+        }
+        for (size_t t = 0, prev = SIZE_MAX, n = 0; t <= sm.triangle_count; ++t) {
+            /* runs of pieces of one face: a face in one piece keeps its label */
+            if (t == sm.triangle_count || sm.input_faces[t] != prev) {
+                if (n == 1 && sm.labels[t - 1] != mdc_decomp_face_labels(d)[prev]) ++grazed;
+                if (n > 1) ++split_faces;
+                if (t == sm.triangle_count) break;
+                prev = sm.input_faces[t];
+                n = 0;
+            }
+            ++n;
+        }
+        free(piece_area);
+        /* a face the plane only grazed may change sides whole; there are
+         * few of them */
+        ASSERT_TRUE(grazed <= split_faces);
+        /* the component boundaries now lie on the cut planes */
+        for (int k = 0; k < 3; ++k) {
+            double e = s0.bbox_max[k] - s0.bbox_min[k];
+            diag2 += e * e;
+        }
+        on_split = boundary_on_planes(d, sm.positions, sm.vertex_count, sm.triangles, sm.labels,
+                                      sm.triangle_count, 1e-9 * sqrt(diag2));
+        {
+            /* the same measure on the unsplit mesh and labels */
+            uint32_t *lab = (uint32_t *)malloc(mdc_mesh_triangle_count(r.mesh) * sizeof(uint32_t));
+            ASSERT_TRUE(lab != NULL);
+            for (size_t t = 0; t < mdc_mesh_triangle_count(r.mesh); ++t)
+                lab[t] = mdc_decomp_face_labels(d)[mdc_mesh_face_map(r.mesh)[t]];
+            on_plain = boundary_on_planes(d, mdc_mesh_positions(r.mesh), mdc_mesh_vertex_count(r.mesh),
+                                          mdc_mesh_triangles(r.mesh), lab, mdc_mesh_triangle_count(r.mesh),
+                                          1e-9 * sqrt(diag2));
+            free(lab);
+        }
+        printf("  %-8s %zu -> %zu triangles (%zu faces cut, %zu grazed), boundary edges on a cut plane: "
+               "%.3f split, %.3f not\n",
+               names[i], mdc_mesh_triangle_count(r.mesh), sm.triangle_count, split_faces, grazed, on_split,
+               on_plain);
+        ASSERT_TRUE(on_split >= 0.9);
+        ASSERT_TRUE(on_split > on_plain);
+        mdc_decomp_free(d);
+        run_free(&r);
+    }
+}
+
+/* The normalized frame makes the decomposition blind to scale: a copy
+ * scaled by a power of two gives the same labels bit for bit, and its
+ * areas and centroids scale with it; a mesh a few subnormals wide still
+ * decomposes. */
+TEST(scale_invariance)
+{
+    static const int exps[] = {-500, 500, -1060};
+    run r;
+    ASSERT_TRUE(run_shape("jack4", 3000, 0, &r));
+    for (size_t i = 0; i < sizeof exps / sizeof exps[0]; ++i) {
+        const size_t nv = r.shape->vertex_count;
+        double *p = (double *)malloc(3 * nv * sizeof(double));
+        mdc_mesh *m = NULL;
+        mdc_decomp *d = NULL;
+        mdc_diag dg;
+        ASSERT_TRUE(p != NULL);
+        for (size_t k = 0; k < 3 * nv; ++k) p[k] = ldexp(r.shape->positions[k], exps[i]);
+        ASSERT_STATUS(mdc_mesh_create(p, MDC_FLOAT64, nv, 0, r.shape->triangles, r.shape->triangle_count, NULL,
+                                      &m, &dg),
+                      MDC_OK);
+        ASSERT_STATUS(mdc_decompose(m, NULL, &d, &dg), MDC_OK);
+        if (exps[i] > -1000) {
+            ASSERT_EQ(mdc_decomp_component_count(d), r.components);
+            ASSERT_TRUE(memcmp(mdc_decomp_face_labels(d), mdc_decomp_face_labels(r.decomp),
+                               r.shape->triangle_count * sizeof(uint32_t)) == 0);
+            for (size_t c = 0; c < r.components; ++c) {
+                mdc_component_info a, b;
+                a.struct_size = b.struct_size = sizeof a;
+                ASSERT_STATUS(mdc_decomp_get_component(r.decomp, c, &a), MDC_OK);
+                ASSERT_STATUS(mdc_decomp_get_component(d, c, &b), MDC_OK);
+                ASSERT_NEAR(b.area, ldexp(a.area, 2 * exps[i]), 1e-12 * b.area);
+                for (int k = 0; k < 3; ++k)
+                    ASSERT_NEAR(b.centroid[k], ldexp(a.centroid[k], exps[i]), ldexp(1e-12, exps[i]));
+            }
+        } else {
+            /* subnormal coordinates have lost most of their bits: only ask
+             * for a sound result */
+            const uint32_t *l = mdc_decomp_face_labels(d);
+            ASSERT_TRUE(mdc_decomp_component_count(d) >= 1);
+            for (size_t f = 0; f < r.shape->triangle_count; ++f) ASSERT_TRUE(l[f] < mdc_decomp_component_count(d));
+            for (size_t c = 0; c < mdc_decomp_component_count(d); ++c) {
+                mdc_component_info a;
+                a.struct_size = sizeof a;
+                ASSERT_STATUS(mdc_decomp_get_component(d, c, &a), MDC_OK);
+                ASSERT_TRUE(a.area >= 0.0 && a.area < 1e-300);
+                for (int k = 0; k < 3; ++k) ASSERT_TRUE(a.centroid[k] >= a.bbox_min[k] && a.centroid[k] <= a.bbox_max[k]);
+            }
+        }
+        printf("  scaled by 2^%d: %zu components\n", exps[i], mdc_decomp_component_count(d));
+        mdc_decomp_free(d);
+        mdc_mesh_free(m);
+        free(p);
+    }
+    run_free(&r);
+}
+
 int main(void)
 {
     RUN(exact_part_counts);
@@ -335,5 +544,7 @@ int main(void)
     RUN(deterministic_labels);
     RUN(progress_and_stages);
     RUN(labels_cover_dropped_faces);
+    RUN(split_cut_triangles);
+    RUN(scale_invariance);
     return TEST_FINISH();
 }

@@ -264,6 +264,65 @@ TEST(all_coincident_vertices)
     mdc_mesh_free(m);
 }
 
+/* The adjacency agrees with itself: every corner edge joins that corner's
+ * two vertices and lists the triangle, every edge lists exactly the
+ * triangles that use it, once each, in increasing order; the vertex lists
+ * likewise. */
+static int adjacency_consistent(const mdc_mesh *m)
+{
+    const size_t nf = mdc_mesh_triangle_count(m), nv = mdc_mesh_vertex_count(m), ne = mdc_mesh_edge_count(m);
+    const uint32_t *tri = mdc_mesh_triangles(m), *fe = mdc_mesh_triangle_edges(m), *ev = mdc_mesh_edges(m);
+    const uint32_t *eoff, *et = mdc_mesh_edge_triangles(m, &eoff);
+    size_t uses = 0;
+    if (eoff[0] != 0) return 0;
+    for (size_t e = 0; e < ne; ++e) {
+        if (ev[2 * e] > ev[2 * e + 1] || ev[2 * e + 1] >= nv) return 0;
+        if (eoff[e + 1] <= eoff[e]) return 0; /* an edge no triangle uses */
+        for (uint32_t i = eoff[e]; i < eoff[e + 1]; ++i) {
+            uint32_t t = et[i];
+            int found = 0;
+            if (t >= nf || (i > eoff[e] && et[i - 1] >= t)) return 0;
+            for (int k = 0; k < 3; ++k) found |= fe[3 * t + k] == e;
+            if (!found) return 0;
+        }
+    }
+    for (size_t t = 0; t < nf; ++t)
+        for (int k = 0; k < 3; ++k) {
+            uint32_t e = fe[3 * t + k], a = tri[3 * t + k], b = tri[3 * t + (k + 1) % 3], found = 0;
+            if (e >= ne) return 0;
+            if (!((ev[2 * e] == a && ev[2 * e + 1] == b) || (ev[2 * e] == b && ev[2 * e + 1] == a))) return 0;
+            for (uint32_t i = eoff[e]; i < eoff[e + 1]; ++i) found |= et[i] == t;
+            if (!found) return 0;
+            /* count each distinct edge of the triangle once */
+            if ((k > 0 && fe[3 * t] == e) || (k > 1 && fe[3 * t + 1] == e)) continue;
+            ++uses;
+        }
+    return uses == eoff[ne];
+}
+
+TEST(adjacency_with_repeated_vertices)
+{
+    /* cleanup off keeps triangles with a repeated vertex, duplicates and a
+     * triangle of one vertex; the adjacency must still be exact */
+    static const double v[5 * 3] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1};
+    static const uint32_t t[11 * 3] = {0, 1, 2, 0, 2, 3, 0, 3, 1, 1, 3, 2, 0, 0, 1, 1, 1, 0,
+                                       2, 2, 2, 0, 1, 2, 4, 4, 3, 3, 4, 3, 1, 2, 4};
+    mdc_status st;
+    mdc_mesh *m = make(v, 5, t, 11, 0, &st);
+    mdc_mesh_stats s;
+    ASSERT_STATUS(st, MDC_OK);
+    ASSERT_TRUE(adjacency_consistent(m));
+    s.struct_size = sizeof s;
+    ASSERT_STATUS(mdc_mesh_get_stats(m, &s), MDC_OK);
+    ASSERT_EQ(s.faces, 11);
+    mdc_mesh_free(m);
+    /* and on ordinary meshes */
+    m = make(cube_v, 8, cube_t, 12, 1, &st);
+    ASSERT_STATUS(st, MDC_OK);
+    ASSERT_TRUE(adjacency_consistent(m));
+    mdc_mesh_free(m);
+}
+
 TEST(allocation_failure_loop)
 {
     long n;
@@ -299,6 +358,7 @@ int main(void)
     RUN(inconsistent_orientation_is_reported);
     RUN(float_input_with_stride);
     RUN(all_coincident_vertices);
+    RUN(adjacency_with_repeated_vertices);
     RUN(allocation_failure_loop);
     return TEST_FINISH();
 }

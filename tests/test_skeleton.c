@@ -276,6 +276,37 @@ TEST(invariants_on_appendix_and_cube)
     mdc_mesh_free(m);
 }
 
+TEST(invariants_with_repeated_vertices)
+{
+    /* cleanup 0 keeps triangles with a repeated vertex: next to a cube, one
+     * of only its own vertices far away, and a chain of two reaching out
+     * from the cube. Every kept triangle still lies in exactly one ATL, and
+     * the whole pipeline runs. */
+    static const double v[11 * 3] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1,
+                                      1, 1, 1, 0, 1, 1, 5, 5, 5, 2, 2, 2, 3, 3, 3};
+    static const uint32_t t[17 * 3] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                                       1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7,
+                                       0, 0, 1, 8, 8, 8, 6, 6, 9, 9, 10, 10, 2, 2, 2};
+    mdc_mesh_params mp;
+    mdc_mesh *m = NULL;
+    mdc_decomp *d;
+    const char *why;
+    MDC_MESH_PARAMS_INIT(&mp);
+    mp.cleanup = 0;
+    ASSERT_STATUS(mdc_mesh_create(v, MDC_FLOAT64, 11, 0, t, 17, &mp, &m, NULL), MDC_OK);
+    ASSERT_EQ(mdc_mesh_triangle_count(m), 17);
+    d = skeletonize(m);
+    ASSERT_TRUE(d != NULL);
+    why = check_invariants(m, d);
+    if (why) printf("  %s\n", why);
+    ASSERT_TRUE(why == NULL);
+    mdc_decomp_free(d);
+    ASSERT_STATUS(mdc_decompose(m, NULL, &d, NULL), MDC_OK);
+    for (int f = 0; f < 17; ++f) ASSERT_TRUE(mdc_decomp_face_labels(d)[f] < mdc_decomp_component_count(d));
+    mdc_decomp_free(d);
+    mdc_mesh_free(m);
+}
+
 TEST(deterministic)
 {
     /* two runs on the same mesh give the same skeleton, bit for bit */
@@ -583,6 +614,7 @@ int main(void)
 {
     RUN(appendix_a);
     RUN(invariants_on_appendix_and_cube);
+    RUN(invariants_with_repeated_vertices);
     RUN(deterministic);
     RUN(invariants_on_every_shape);
     RUN(invariants_on_bundled_meshes);

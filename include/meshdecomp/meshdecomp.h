@@ -514,9 +514,12 @@ typedef struct mdc_decomp_params {
                                          a real change of geometry (0.5) */
     double noise_threshold;           /* derivative noise floor, relative to
                                          F's own scale (0.02) */
-    int split_cut_triangles;          /* split triangles cut by the plane
-                                         (default 0: they join the new
-                                         component) */
+    int split_cut_triangles;          /* nonzero: also build the mesh with
+                                         the triangles cut by the sweep
+                                         planes split along them, see
+                                         mdc_decomp_get_split_mesh (default
+                                         0: a cut triangle joins the new
+                                         component, and only that) */
     double min_component_area;        /* merge components below this fraction
                                          of the part's area (0.01) */
 } mdc_decomp_params;
@@ -564,6 +567,40 @@ typedef struct mdc_component_info {
 
 MDC_API mdc_status mdc_decomp_get_component(const mdc_decomp *decomp, size_t component,
                                             mdc_component_info *info);
+
+/* The mesh with cut triangles split, when split_cut_triangles was set.
+ *
+ * A component the sweep cuts out takes every triangle its closing plane
+ * has reached, so by default its boundary is the ring of triangles that
+ * straddle the plane, and the labels above (per input face) follow that.
+ * The split mesh cuts those triangles along the plane instead: the piece
+ * on the component's side keeps its label, the piece beyond takes the
+ * label of the component beyond. It is the kept (cleaned) mesh with new
+ * vertices: positions 0 .. mdc_mesh_vertex_count()-1 are the mesh's own,
+ * the cut points follow. It stays conforming (a cut edge is cut at one
+ * point for every triangle around it; a triangle that only borders a cut
+ * edge is split there and keeps its label) and keeps each triangle's
+ * winding. A cut within 0.1% of an edge's end is not made: the end counts
+ * as lying on the plane, and a triangle the plane only grazes that way
+ * goes whole to the side its centroid lies on. Labels are those of
+ * mdc_decomp_face_labels' components; the per-input-face results are not
+ * changed by the split. Triangles follow the kept triangles' order, the
+ * pieces of one triangle together.
+ * Every array is owned by the decomposition. */
+typedef struct mdc_split_mesh {
+    size_t struct_size;          /* set by the caller: sizeof */
+    size_t vertex_count;
+    const double *positions;     /* 3 * vertex_count, the mesh's coordinates */
+    size_t triangle_count;
+    const uint32_t *triangles;   /* 3 * triangle_count vertex indices */
+    const uint32_t *labels;      /* component of each triangle */
+    const uint32_t *input_faces; /* input face each triangle is a piece of */
+} mdc_split_mesh;
+
+/* Fails with MDC_ERROR_INVALID_ARGUMENT when decomp or out is NULL, or the
+ * decomposition was made without split_cut_triangles or stopped before its
+ * components; MDC_ERROR_STRUCT_SIZE when out->struct_size is unknown. */
+MDC_API mdc_status mdc_decomp_get_split_mesh(const mdc_decomp *decomp, mdc_split_mesh *out);
 
 /* Wall-clock seconds a stage took (0 for stages not run). */
 MDC_API double mdc_decomp_stage_seconds(const mdc_decomp *decomp, mdc_stage stage);
