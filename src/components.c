@@ -356,6 +356,8 @@ done:
     if (st == MDC_ERROR_CANCELLED) return mdc__fail_simple(diag, st, "cancelled by the progress callback");
     if (st == MDC_ERROR_OUT_OF_MEMORY) return mdc__fail_simple(diag, st, "out of memory building the components");
     if (st != MDC_OK) return st; /* the split said why */
-    (void)mdc__report(prog, MDC_STAGE_COMPONENTS, 1.0);
+    /* a cancel at the last report counts too; the caller frees what was built */
+    if (mdc__report(prog, MDC_STAGE_COMPONENTS, 1.0))
+        return mdc__fail_simple(diag, MDC_ERROR_CANCELLED, "cancelled by the progress callback");
     return MDC_OK;
 }

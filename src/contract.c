@@ -1179,8 +1179,11 @@ mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *
         mdc__free(al, fill);
     }
     if (!recentre(al, m, q, &r)) goto fail;
+    if (mdc__report(progress, MDC_STAGE_CONTRACT, 1.0)) {
+        st = MDC_ERROR_CANCELLED;
+        goto fail;
+    }
     *out = r;
-    (void)mdc__report(progress, MDC_STAGE_CONTRACT, 1.0);
     return MDC_OK;
 
 fail:

@@ -189,6 +189,7 @@ mdc_status mdc_decompose(const mdc_mesh *mesh, const mdc_decomp_params *params, 
     }
     st = mdc__skeletal_tree(&al, &d->skel, d->in_tree, diag);
     if (st != MDC_OK) goto fail;
+    if (mdc__report(&prog, MDC_STAGE_TREE, 1.0)) goto cancelled;
     stage_end(&tm, MDC_STAGE_TREE);
     if (p.last_stage == MDC_STAGE_TREE) goto done;
 
@@ -196,6 +197,7 @@ mdc_status mdc_decompose(const mdc_mesh *mesh, const mdc_decomp_params *params, 
     if (mdc__report(&prog, MDC_STAGE_BRANCHES, 0.0)) goto cancelled;
     st = mdc__branches_build(&al, &d->skel, d->in_tree, &d->br, diag);
     if (st != MDC_OK) goto fail;
+    if (mdc__report(&prog, MDC_STAGE_BRANCHES, 1.0)) goto cancelled;
     stage_end(&tm, MDC_STAGE_BRANCHES);
     if (p.last_stage == MDC_STAGE_BRANCHES) goto done;
 

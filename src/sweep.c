@@ -1290,6 +1290,7 @@ done:
     sstate_free(&s);
     if (st == MDC_ERROR_CANCELLED) return mdc__fail_simple(diag, st, "cancelled during the sweep");
     if (st != MDC_OK) return mdc__fail_simple(diag, st, "out of memory during the sweep");
-    (void)mdc__report(prog, MDC_STAGE_SWEEP, 1.0);
+    if (mdc__report(prog, MDC_STAGE_SWEEP, 1.0))
+        return mdc__fail_simple(diag, MDC_ERROR_CANCELLED, "cancelled during the sweep");
     return MDC_OK;
 }

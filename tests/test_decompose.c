@@ -184,6 +184,15 @@ static int count_calls(void *user, mdc_stage stage, double fraction)
     return 0;
 }
 
+/* Cancels at call number c[1] (1-based), counting in c[0]. */
+static int cancel_at(void *user, mdc_stage stage, double fraction)
+{
+    int *c = (int *)user;
+    (void)stage;
+    (void)fraction;
+    return ++c[0] == c[1];
+}
+
 TEST(results_are_consistent)
 {
     run r;
@@ -265,6 +274,22 @@ TEST(progress_and_stages)
     ASSERT_TRUE(calls[0] >= 5); /* at least one per stage */
     ASSERT_EQ(calls[1], 0);     /* fractions in [0, 1] */
     mdc_decomp_free(d);
+    /* a cancel at any report, the last of a stage included, stops the call
+     * and leaves nothing behind */
+    {
+        const int total = calls[0];
+        for (int k = 1; k <= total; ++k) {
+            int c[2] = {0, 0};
+            mdc_diag dg;
+            c[1] = k;
+            dp.progress = cancel_at;
+            dp.progress_user = c;
+            d = NULL;
+            ASSERT_STATUS(mdc_decompose(m, &dp, &d, &dg), MDC_ERROR_CANCELLED);
+            ASSERT_TRUE(d == NULL);
+            ASSERT_TRUE(dg.message[0] != 0);
+        }
+    }
     /* stopping after the branches: skeleton and branches, no components */
     dp.progress = NULL;
     dp.last_stage = MDC_STAGE_BRANCHES;
