@@ -196,8 +196,15 @@ static mdc_status off_read(const mdc__alloc *al, const mdc_mesh_params *pr, off 
         if ((uint64_t)s->nf + (n - 2) > pr->max_faces)
             return off_fail(o, MDC_ERROR_LIMIT_EXCEEDED, MDC_DIAG_NONE,
                             "more triangles than max_faces (%llu)", (unsigned long long)pr->max_faces);
-        if (!mdc__soup_grow_f(al, s, s->nf + (size_t)(n - 2), s->nf + (size_t)(n - 2) + (size_t)(nf - i - 1)))
-            return off_fail(o, MDC_ERROR_OUT_OF_MEMORY, MDC_DIAG_NONE, "out of memory for faces");
+        {
+            /* room for the triangles the line can hold (an index and a
+             * blank each), not for what the count claims: a count of 65536
+             * on a short line must not allocate for 65534 triangles */
+            const uint64_t fit = ((uint64_t)(le - p) + 1) / 2, m = n < fit ? n : fit;
+            const size_t more = m > 2 ? (size_t)(m - 2) : 0;
+            if (!mdc__soup_grow_f(al, s, s->nf + more, s->nf + more + (size_t)(nf - i - 1)))
+                return off_fail(o, MDC_ERROR_OUT_OF_MEMORY, MDC_DIAG_NONE, "out of memory for faces");
+        }
         for (uint64_t k = 0; k < n; ++k) {
             int64_t v = -1;
             mdc__num nr;

@@ -375,9 +375,25 @@ static mdc_status emit_tris(ply *P, uint64_t n, uint64_t faces_left)
                         P->enc == ENC_ASCII ? MDC_DIAG_NONE : mdc__in_offset(P->in, P->in->p),
                         MDC_DIAG_NONE, "more triangles than max_faces (%llu)",
                         (unsigned long long)P->pr->max_faces);
-    if (!mdc__soup_grow_f(P->al, s, s->nf + (size_t)(n - 2), s->nf + (size_t)(n - 2) + (size_t)faces_left))
-        return ply_fail(P, MDC_ERROR_OUT_OF_MEMORY, MDC_DIAG_NONE, MDC_DIAG_NONE, MDC_DIAG_NONE,
-                        "out of memory for faces");
+    {
+        /* Room for the triangles the bytes left can hold, not for what the
+         * count claims. Binary lists were checked against the bytes
+         * already; in ASCII an index takes a digit and a blank at least. */
+        uint64_t m = n;
+        size_t more;
+        if (P->enc == ENC_ASCII) {
+            /* from the next token on: the rest of this line counts too */
+            const mdc__liner *lr = &P->lr;
+            const uint64_t at = lr->tp ? mdc__in_offset(lr->in, lr->tp) : mdc__in_offset(lr->in, lr->in->p);
+            const uint64_t left = lr->tp && at < lr->in->total ? lr->in->total - at : mdc__liner_remaining(lr);
+            const uint64_t fit = (left + 1) / 2;
+            if (m > fit) m = fit;
+        }
+        more = m > 2 ? (size_t)(m - 2) : 0;
+        if (!mdc__soup_grow_f(P->al, s, s->nf + more, s->nf + more + (size_t)faces_left))
+            return ply_fail(P, MDC_ERROR_OUT_OF_MEMORY, MDC_DIAG_NONE, MDC_DIAG_NONE, MDC_DIAG_NONE,
+                            "out of memory for faces");
+    }
     return MDC_OK;
 }
 
