@@ -688,6 +688,11 @@ mdc_status mdc_png_write(const unsigned char *pixels, uint32_t width, uint32_t h
     if (stride / (size_t)channels < width)
         return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT,
                                 "stride %zu is below %d * width", stride, channels);
+    /* the last row must lie within the address space, or row offsets wrap */
+    if (height > 1 && stride > (SIZE_MAX - (size_t)channels * width) / (height - 1))
+        return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT,
+                                "stride %zu times %u rows overflows the address space", stride,
+                                (unsigned)height);
 
     out_ch = p.channels == 3 ? 3 : channels;
     if (p.channels == 0 && channels == 4) {

@@ -1201,6 +1201,11 @@ mdc_status mdc_render_to_buffer(const double *positions, size_t vertex_count,
     if (!pixels || stride / 4 < rp.width)
         return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT,
                                 "pixels is NULL or stride %zu is below 4 * width", stride);
+    /* the last row must lie within the address space, or row offsets wrap */
+    if (rp.height > 1 && stride > (SIZE_MAX - 4 * (size_t)rp.width) / (rp.height - 1))
+        return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT,
+                                "stride %zu times %u rows overflows the address space", stride,
+                                (unsigned)rp.height);
     st = render_core(&c, pixels, stride, diag);
     ctx_free(&c);
     return st;
