@@ -479,47 +479,4 @@ static inline const mdc_shape *fz_shape(fz_shape_cache *cache, size_t n, const c
     return NULL;
 }
 
-/* 0 when the bounding box of the vertices (those that `tri`, nf
- * triangles, uses; all when tri is NULL) is smaller than 2^-1000 but not
- * empty. mdc__frame_of cannot yet scale a box below 2^-1024 into
- * [-1, 1] (a known problem with subnormal extents, being fixed in
- * mesh.c), and the pipeline then meets NaN; targets leave such meshes out
- * so that fuzzing finds other things. tests/fuzz/regressions/decompose/
- * keeps the reproducer. */
-static inline int fz_extent_ok(const double *pos, size_t nv, const uint32_t *tri, size_t nf)
-{
-    double lo[3] = {DBL_MAX, DBL_MAX, DBL_MAX}, hi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX}, ext = 0.0;
-    const size_t n = tri ? 3 * nf : nv;
-    for (size_t i = 0; i < n; ++i) {
-        const size_t v = tri ? tri[i] : i;
-        if (v >= nv) continue;
-        for (int k = 0; k < 3; ++k) {
-            double x = pos[3 * v + k];
-            if (!isfinite(x)) continue;
-            if (x < lo[k]) lo[k] = x;
-            if (x > hi[k]) hi[k] = x;
-        }
-    }
-    for (int k = 0; k < 3; ++k)
-        if (hi[k] >= lo[k] && hi[k] * 0.5 - lo[k] * 0.5 > ext) ext = hi[k] * 0.5 - lo[k] * 0.5;
-    return ext == 0.0 || ext >= 0x1p-1000;
-}
-
-/* 1 when a mesh built from these triangles would meet an open bug in
- * code the fuzz targets' owner may not change; the targets step around it
- * so that fuzzing finds other things. Each one has its reproducer in
- * tests/fuzz/open/ (replayed by hand, see docs/robustness.md); once fixed,
- * the reproducer moves to regressions/ and its test here goes.
- *  - mesh.c build_adjacency, without cleanup: a triangle with a repeated
- *    vertex gives edge offsets past the end of edge_face, and writes past
- *    it when two such triangles share a vertex pair. */
-static inline int fz_open_bug(const uint32_t *tri, size_t nf, int cleanup)
-{
-    if (!cleanup)
-        for (size_t f = 0; f < nf; ++f)
-            if (tri[3 * f] == tri[3 * f + 1] || tri[3 * f + 1] == tri[3 * f + 2] || tri[3 * f] == tri[3 * f + 2])
-                return 1;
-    return 0;
-}
-
 #endif /* MDC_FUZZ_COMMON_H */

@@ -20,7 +20,6 @@ typedef struct progress_log {
     long cancel_at; /* return nonzero at this call; -1 never */
     int last_stage;
     int cancelled;
-    int ignored;    /* the cancel came at a stage's final report (1.0) */
 } progress_log;
 
 static int on_progress(void *user, mdc_stage stage, double fraction)
@@ -29,13 +28,10 @@ static int on_progress(void *user, mdc_stage stage, double fraction)
     FZ_CHECK(stage >= MDC_STAGE_CONTRACT && stage <= MDC_STAGE_COMPONENTS);
     FZ_CHECK(fraction >= 0.0 && fraction <= 1.0);
     FZ_CHECK((int)stage >= p->last_stage); /* stages in order */
-    /* no call after a cancel; except that the final report of a stage
-     * (fraction 1) ignores a cancel: an open bug (tests/fuzz/open/) */
-    FZ_CHECK(!p->cancelled || p->ignored);
+    FZ_CHECK(!p->cancelled); /* no call after a cancel */
     p->last_stage = (int)stage;
     if (p->cancel_at >= 0 && p->calls++ == p->cancel_at) {
         p->cancelled = 1;
-        p->ignored = fraction == 1.0;
         return 1;
     }
     if (p->cancel_at < 0) p->calls++;
@@ -232,10 +228,7 @@ static void check_decomp(const mdc_mesh *m, const mdc_decomp *d, mdc_stage last)
         }
     }
     if (last < MDC_STAGE_COMPONENTS) {
-        FZ_CHECK(mdc_decomp_face_labels(d) == NULL);
-        /* open bug (tests/fuzz/open/decompose/): stopped after the sweep,
-         * the count is the sweep's, not 0 as the header says */
-        if (last < MDC_STAGE_SWEEP) FZ_CHECK(mdc_decomp_component_count(d) == 0);
+        FZ_CHECK(mdc_decomp_face_labels(d) == NULL && mdc_decomp_component_count(d) == 0);
         return;
     }
 
@@ -291,7 +284,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     mdc_decomp *d = (mdc_decomp *)&fm;
     mdc_diag diag;
     mdc_status st;
-    progress_log log = {0, -1, 0, 0, 0};
+    progress_log log = {0, -1, 0, 0};
     fz_alloc fa;
     mdc_allocator a;
     const long fail_at = (flags & 0x30) == 0x30 ? (long)fz_u16(&b) : -1;
@@ -330,14 +323,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     MDC_MESH_PARAMS_INIT(&mp);
     mp.cleanup = !(flags & 1);
     mp.weld_tolerance = (flags & 2) ? 0.0 : 1e-7;
-    if (!fz_extent_ok(fm.pos, fm.nv, mp.cleanup ? fm.tri : NULL, fm.nf)) goto done;
-    if (fz_open_bug(fm.tri, fm.nf, mp.cleanup)) goto done;
     st = mdc_mesh_create(fm.pos, MDC_FLOAT64, fm.nv, 0, fm.tri, fm.nf, &mp, &m, &diag);
     if (st != MDC_OK) {
         FZ_CHECK(st == MDC_ERROR_NON_FINITE);
         goto done;
     }
-    if (!fz_extent_ok(mdc_mesh_positions(m), mdc_mesh_vertex_count(m), NULL, 0)) goto done;
 
     decomp_params(&b, &dp);
     if (flags & 4) {
@@ -353,7 +343,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (!params_valid(&dp)) {
         FZ_CHECK(st == MDC_ERROR_INVALID_ARGUMENT);
     } else if (st == MDC_OK) {
-        FZ_CHECK(!log.cancelled || log.ignored);
+        FZ_CHECK(!log.cancelled);
         check_decomp(m, d, dp.last_stage);
         if (flags & 0x40) {
             /* the same input gives the same labels, bit for bit */

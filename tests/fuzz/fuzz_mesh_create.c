@@ -85,28 +85,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (limits & 1) p.max_vertices = limits >> 1;
     if (limits & 2) p.max_faces = limits >> 2;
 
-    if (!any_nonfinite && !any_bad_index && nf > 0 && nv > 0 && sp >= 3 * es) {
-        /* the frame problem of subnormal extents (fuzz_common.h) */
-        double *dv = (double *)malloc(3 * nv * sizeof(double));
-        int ok;
-        FZ_CHECK(dv != NULL);
-        for (size_t v = 0; v < nv; ++v)
-            for (int k = 0; k < 3; ++k) {
-                const unsigned char *at = pos + v * sp + (size_t)k * es;
-                if (type == MDC_FLOAT32) {
-                    float f;
-                    memcpy(&f, at, sizeof f);
-                    dv[3 * v + k] = f;
-                } else {
-                    memcpy(&dv[3 * v + k], at, sizeof(double));
-                }
-            }
-        ok = fz_extent_ok(dv, nv, idx, nf);
-        free(dv);
-        if (!ok) goto done;
-    }
-
-    if (!any_bad_index && fz_open_bug(idx, nf, p.cleanup)) goto done;
     st = mdc_mesh_create(nv ? pos : NULL, type, nv, stride, idx, nf, &p, &m, &d);
     fz_check_diag(&d, st);
     fz_check_oom(&fa, st);
@@ -121,26 +99,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FZ_CHECK(tol >= 0.0 && tol <= 1.0);
         FZ_CHECK(mdc_mesh_input_vertex_count(m) == nv && mdc_mesh_input_face_count(m) == nf);
         fz_check_mesh(m, p.cleanup);
-        /* Without cleanup every vertex keeps its coordinates exactly; with
-         * weld tolerance 0 a vertex lies where its representative does, up
-         * to the rounding of the normalized frame the weld compares in: an
-         * open bug (tests/fuzz/open/mesh_create/) against the header's
-         * "only vertices at exactly the same position". */
-        double reach = 0.0;
-        for (size_t v = 0; v < nv; ++v)
-            for (int k = 0; k < 3; ++k) {
-                const unsigned char *at = pos + v * sp + (size_t)k * es;
-                double x;
-                if (type == MDC_FLOAT32) {
-                    float f;
-                    memcpy(&f, at, sizeof f);
-                    x = f;
-                } else {
-                    memcpy(&x, at, sizeof x);
-                }
-                if (fabs(x) > reach) reach = fabs(x);
-            }
-        reach = reach * 4.0 * DBL_EPSILON;
+        /* without cleanup, and with weld tolerance 0 (only the same
+         * position welds), every vertex keeps its coordinates exactly */
         for (size_t v = 0; v < nv; ++v) {
             double x[3];
             for (int k = 0; k < 3; ++k) {
@@ -154,15 +114,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 }
             }
             if (vm[v] == MDC_MESH_NONE) continue;
-            if (!p.cleanup)
+            if (!p.cleanup || tol < 1e-15)
                 for (int k = 0; k < 3; ++k) FZ_CHECK(mp[3 * vm[v] + k] == x[k]);
-            else if (tol < 1e-15)
-                for (int k = 0; k < 3; ++k) {
-                    if (!(fabs(mp[3 * vm[v] + k] - x[k]) <= reach))
-                        fprintf(stderr, "vertex %zu (%.17g %.17g %.17g) became %u (%.17g %.17g %.17g)\n", v, x[0],
-                                x[1], x[2], vm[v], mp[3 * vm[v]], mp[3 * vm[v] + 1], mp[3 * vm[v] + 2]);
-                    FZ_CHECK(fabs(mp[3 * vm[v] + k] - x[k]) <= reach);
-                }
         }
         /* without cleanup nothing changes */
         if (!p.cleanup) {
@@ -193,7 +146,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             FZ_CHECK(st == MDC_ERROR_OUT_OF_MEMORY);
     }
     FZ_CHECK(fa.live == 0);
-done:
     free(pos);
     free(idx);
     return 0;

@@ -74,7 +74,7 @@ static inline mdc_status fz_read_once(const uint8_t *data, size_t size, mdc_form
         if (s.nf == 0) {
             mdc__soup_free(&al, &s);
             st = MDC_ERROR_EMPTY_MESH;
-        } else if (fz_extent_ok(s.pos, s.nv, s.tri, s.nf) && !fz_open_bug(s.tri, s.nf, cleanup)) {
+        } else {
             mdc__soup_shrink(&al, &s);
             st = mdc__mesh_build(&al, &p, s.pos, s.nv, s.tri, s.nf, s.format, &m, &d);
             fz_check_diag(&d, st);
@@ -85,8 +85,6 @@ static inline mdc_status fz_read_once(const uint8_t *data, size_t size, mdc_form
             } else {
                 FZ_CHECK(m == (mdc_mesh *)&fa);
             }
-        } else {
-            mdc__soup_free(&al, &s);
         }
     }
     if (fail_at < 0) FZ_CHECK(st != MDC_ERROR_OUT_OF_MEMORY);

@@ -37,22 +37,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FZ_CHECK(mdc_format_sniff(copy, size) == sniffed);
         free(copy);
     }
-    {
-        /* keep the known frame problem out (fuzz_common.h): the soup shows
-         * the used vertices */
-        mdc__alloc al;
-        mdc_mesh_params q;
-        mdc__soup s;
-        mdc__in in;
-        FZ_CHECK(mdc__alloc_init(&al, NULL) && mdc__mesh_params_resolve(&q, NULL, NULL) == MDC_OK);
-        memset(&s, 0, sizeof s);
-        mdc__in_memory(&in, &al, data, size);
-        if (mdc__read_soup(&al, &q, &in, MDC_FORMAT_AUTO, &s, NULL) == MDC_OK) {
-            int ok = fz_extent_ok(s.pos, s.nv, s.tri, s.nf);
-            mdc__soup_free(&al, &s);
-            if (!ok) return 0;
-        }
-    }
     st = mdc_mesh_read_memory(data, size, MDC_FORMAT_AUTO, &p, &m, &d);
     fz_check_diag(&d, st);
     FZ_CHECK(st != MDC_ERROR_OUT_OF_MEMORY);

@@ -170,8 +170,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     MDC_MESH_PARAMS_INIT(&mp);
     mp.allocator = &a;
     mp.cleanup = flags & 1;
-    if (fm.nf == 0 || (mp.cleanup && !fz_extent_ok(fm.pos, fm.nv, fm.tri, fm.nf))) goto done;
-    if (fz_open_bug(fm.tri, fm.nf, mp.cleanup)) goto done;
+    if (fm.nf == 0) goto done;
     if (mdc_mesh_create(fm.pos, MDC_FLOAT64, fm.nv, 0, fm.tri, fm.nf, &mp, &m, NULL) != MDC_OK) goto done;
     nf = mdc_mesh_triangle_count(m);
     {
