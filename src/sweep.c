@@ -464,6 +464,7 @@ typedef struct sstate {
     size_t nseg, cseg;
     vec32 front, nfront, stack, visited;
     double visited_area;  /* surface the current sweep has reached */
+    double flood_cap;     /* the flood of wholly-below triangles stops here */
     double near_c[3];     /* centre of the last cross-section */
     double near_r2;       /* squared reach of the flood around it */
     double median_edge;
@@ -585,6 +586,11 @@ static int reach_neighbours(sstate *s, uint32_t t0, const double *p, const doubl
                 below = classify(s, g, p, n, dv);
                 if (below == 0) continue;
                 if (below == 3) {
+                    /* A plane that left a thin branch for a thick body
+                     * would flood the body's whole half-space in one step;
+                     * the sweep ends within a few steps of that anyway
+                     * (see the stop rule), so the flood stops at its cap. */
+                    if (s->visited_area > s->flood_cap) continue;
                     /* Only what the moving section has passed is swept:
                      * behind a plane that turned along a curved part (a
                      * ring, a bend) lies surface it never crossed, which a
@@ -989,6 +995,7 @@ static int sweep_branch(sstate *s, uint32_t b)
     s->visited_area = s->area[seedt];
     if (!vec_push(s->al, &s->front, seedt) || !vec_push(s->al, &s->visited, seedt)) return 0;
     budget = 4.0 * br->weight[b] + 1e-300;
+    s->flood_cap = 5.0 * budget; /* what the stop rule's area bound allows at least */
     /* no bound until the first cross-section: the cap's first step may
      * reach a ring far wider than anything known yet */
     memcpy(s->near_c, p, sizeof s->near_c);
@@ -1083,6 +1090,7 @@ static int sweep_branch(sstate *s, uint32_t b)
                 double r = pp->measure == MDC_MEASURE_AREA ? sqrt(med / PI) : med / (2.0 * PI);
                 t_stop = t + 4.0 * r + 2.0 * s->median_edge;
                 area_stop = 4.0 * s->visited_area + budget;
+                s->flood_cap = area_stop;
             }
         } else if (t >= t_stop || s->visited_area > area_stop) {
             break;

@@ -10,3 +10,12 @@ endfunction()
 
 mdc_add_bench(render)
 mdc_add_bench(load)
+
+# ---- contraction and the whole pipeline (issues 4 and 6) ----
+set(MDC_BENCH_SHARED "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "Shared data for the benchmarks")
+mdc_add_bench(contract)
+mdc_add_bench(decompose)
+foreach(_b contract decompose)
+  target_compile_definitions(bench_${_b} PRIVATE MDC_BENCH_SHARED="${MDC_BENCH_SHARED}")
+  target_compile_options(bench_${_b} PRIVATE ${MDC_WARNINGS})
+endforeach()
