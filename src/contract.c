@@ -798,9 +798,12 @@ static double tri_area(const double *q, const uint32_t *t)
     return 0.5 * sqrt(x * x + y * y + z * z);
 }
 
-/* Adds to (*len, acc) the plane's crossings of the triangles of ATL(e). */
-static void cut_atl(const mdc_mesh *m, const double *q, const mdc__skel *r, uint32_t e,
-                    const double *pv, const double *d, double *len, double *acc)
+/* Adds to (*len, acc) the plane's crossings of the triangles of ATL(e),
+ * and appends the crossing points to pts (2 per crossed triangle; *npts
+ * counts points, *cap the room). Returns 0 when memory ran out. */
+static int cut_atl(const mdc__alloc *al, const mdc_mesh *m, const double *q, const mdc__skel *r, uint32_t e,
+                   const double *pv, const double *d, double *len, double *acc, double **pts, size_t *npts,
+                   size_t *cap)
 {
     for (uint32_t i = r->atl_off[e]; i < r->atl_off[e + 1]; ++i) {
         const uint32_t *tv = m->tri + 3 * (size_t)r->atl[i];
@@ -824,43 +827,18 @@ static void cut_atl(const mdc_mesh *m, const double *q, const mdc__skel *r, uint
             double l = sqrt(dx * dx + dy * dy + dz * dz);
             *len += l;
             for (int c = 0; c < 3; ++c) acc[c] += l * 0.5 * (pt[0][c] + pt[1][c]);
+            if (*npts + 2 > *cap) {
+                size_t nc = *cap < 64 ? 64 : 2 * *cap;
+                double *g = (double *)mdc__realloc_array(al, *pts, nc, 3 * sizeof(double));
+                if (!g) return 0;
+                *pts = g;
+                *cap = nc;
+            }
+            memcpy(*pts + 3 * *npts, pt, sizeof pt);
+            *npts += 2;
         }
     }
-}
-
-/* The squared distance from c of the farthest crossing point of the same
- * triangles as cut_atl's, for the loop test of recentre. */
-static double farthest2(const mdc_mesh *m, const double *q, const mdc__skel *r,
-                        const uint32_t *inc2, uint32_t ninc, const uint32_t *oth,
-                        const uint32_t *sk1, const double *pv, const double *d, const double *c)
-{
-    double best = 0.0;
-    for (uint32_t j = 0; j < ninc; ++j) {
-        uint32_t e = inc2[j];
-        if (e >= r->nskel) e = sk1[oth[j]];
-        if (e == NONE) continue;
-        for (uint32_t i = r->atl_off[e]; i < r->atl_off[e + 1]; ++i) {
-            const uint32_t *tv = m->tri + 3 * (size_t)r->atl[i];
-            double s3[3];
-            for (int k = 0; k < 3; ++k) {
-                const double *x = q + 3 * (size_t)tv[k];
-                s3[k] = (x[0] - pv[0]) * d[0] + (x[1] - pv[1]) * d[1] + (x[2] - pv[2]) * d[2];
-            }
-            for (int k = 0; k < 3; ++k) {
-                int k2 = (k + 1) % 3;
-                if ((s3[k] < 0.0) != (s3[k2] < 0.0)) {
-                    const double *x = q + 3 * (size_t)tv[k], *y = q + 3 * (size_t)tv[k2];
-                    double w = s3[k] / (s3[k] - s3[k2]), dd = 0.0;
-                    for (int cc = 0; cc < 3; ++cc) {
-                        double p = x[cc] + (y[cc] - x[cc]) * w - c[cc];
-                        dd += p * p;
-                    }
-                    if (dd > best) best = dd;
-                }
-            }
-        }
-    }
-    return best;
+    return 1;
 }
 
 /* Triangles with a repeated vertex (kept only when the mesh was not
@@ -1002,13 +980,10 @@ static int recentre(const mdc__alloc *al, const mdc_mesh *m, const double *q, md
     uint32_t *inc = (uint32_t *)mdc__malloc_array(al, r->nn ? r->nn : 1, 2 * sizeof(uint32_t));
     uint32_t *sk1 = (uint32_t *)mdc__malloc_array(al, r->nn ? r->nn : 1, sizeof(uint32_t));
     double *np = (double *)mdc__malloc_array(al, r->nn ? r->nn : 1, 3 * sizeof(double));
-    if (!deg || !inc || !sk1 || !np) {
-        mdc__free(al, deg);
-        mdc__free(al, inc);
-        mdc__free(al, sk1);
-        mdc__free(al, np);
-        return 0;
-    }
+    double *pts = NULL;
+    size_t cap = 0;
+    int ok = 0;
+    if (!deg || !inc || !sk1 || !np) goto done;
     memset(sk1, 0xff, (r->nn ? r->nn : 1) * sizeof(uint32_t));
     for (size_t e = 0; e < r->ne; ++e)
         for (int j = 0; j < 2; ++j) {
@@ -1022,6 +997,7 @@ static int recentre(const mdc__alloc *al, const mdc_mesh *m, const double *q, md
         const double *pv = r->npos + 3 * v;
         double d[3], len = 0.0, acc[3] = {0, 0, 0}, dl;
         uint32_t oth[2], two[2];
+        size_t npts;
         if (deg[v] != 2 && deg[v] != 1) continue;
         two[0] = inc[2 * v];
         two[1] = deg[v] == 2 ? inc[2 * v + 1] : inc[2 * v];
@@ -1038,10 +1014,11 @@ static int recentre(const mdc__alloc *al, const mdc_mesh *m, const double *q, md
         dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
         if (!(dl > 0.0)) continue;
         for (int k = 0; k < 3; ++k) d[k] /= dl;
+        npts = 0;
         for (int j = 0; j < (int)deg[v]; ++j) {
             uint32_t e = two[j];
-            if (e < r->nskel) cut_atl(m, q, r, e, pv, d, &len, acc);
-            else if (sk1[oth[j]] != NONE) cut_atl(m, q, r, sk1[oth[j]], pv, d, &len, acc);
+            if (e >= r->nskel) e = sk1[oth[j]];
+            if (e != NONE && !cut_atl(al, m, q, r, e, pv, d, &len, acc, &pts, &npts, &cap)) goto done;
         }
         if (len > 0.0) {
             double c[3], off2 = 0.0, radius = len / (2.0 * 3.14159265358979323846), far2 = 0.0;
@@ -1052,17 +1029,27 @@ static int recentre(const mdc__alloc *al, const mdc_mesh *m, const double *q, md
             /* a loop around a tube has its points about len / 2 pi from its
              * centre; an open cut of a sheet (the planar example of the
              * paper) reaches len / 2 from it: only loops move the vertex */
-            far2 = farthest2(m, q, r, two, deg[v], oth, sk1, pv, d, c);
+            for (size_t i = 0; i < npts; ++i) {
+                double dd = 0.0;
+                for (int k = 0; k < 3; ++k) {
+                    double x = pts[3 * i + (size_t)k] - c[k];
+                    dd += x * x;
+                }
+                if (dd > far2) far2 = dd;
+            }
             if (off2 <= 2.25 * radius * radius && far2 <= 4.0 * radius * radius)
                 memcpy(np + 3 * v, c, sizeof c);
         }
     }
     memcpy(r->npos, np, r->nn * 3 * sizeof(double));
+    ok = 1;
+done:
     mdc__free(al, deg);
     mdc__free(al, inc);
     mdc__free(al, sk1);
     mdc__free(al, np);
-    return 1;
+    mdc__free(al, pts);
+    return ok;
 }
 
 mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *q,
@@ -1101,10 +1088,25 @@ mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *
          * after that one of its children: start loading their records
          * while this one is worked on (the walks are latency bound). */
         if (s.q.size > 0) {
+            /* a three-stage pipeline: the corner blocks of the next edge
+             * (whose vertex records the last round asked for), the vertex
+             * records of the one after (the least of the top's children,
+             * whose edge records the last round asked for), and the edge
+             * records of the top's children */
             const cedge *nx = &s.E[(uint32_t)s.q.key[0]];
-            PREFETCH(&s.V[nx->v[0]]);
-            PREFETCH(&s.V[nx->v[1]]);
-            for (size_t c = 1; c < 5 && c < s.q.size; ++c) PREFETCH(&s.E[(uint32_t)s.q.key[c]]);
+            const vrec *a = &s.V[nx->v[0]], *b = &s.V[nx->v[1]];
+            uint64_t bk = UINT64_MAX;
+            PREFETCH(&s.pool[a->cbeg]);
+            PREFETCH(&s.pool[b->cbeg]);
+            for (size_t c = 1; c < 5 && c < s.q.size; ++c) {
+                if (s.q.key[c] < bk) bk = s.q.key[c];
+                PREFETCH(&s.E[(uint32_t)s.q.key[c]]);
+            }
+            if (bk != UINT64_MAX) {
+                const cedge *n2 = &s.E[(uint32_t)bk];
+                PREFETCH(&s.V[n2->v[0]]);
+                PREFETCH(&s.V[n2->v[1]]);
+            }
         }
         died = contract_edge(&s, e0);
         if (died < 0) goto fail;
