@@ -161,7 +161,8 @@ static const option_row option_table[] = {
     {"--critical-jump", "X", OPT_CRITICAL_JUMP, "relative change of F that counts as a change of geometry"},
     {"--noise-threshold", "X", OPT_NOISE, "derivative noise floor, relative to F's own scale"},
     {"--split-cut-triangles", NULL, OPT_SPLIT,
-     "split the triangles the cutting plane crosses (else they join the new component)"},
+     "split the triangles the cutting plane crosses (else they join the new component); -o then writes the "
+     "split mesh, whose component boundaries lie on the cutting planes (--seg stays per input face)"},
     {"--min-component-area", "X", OPT_MIN_AREA, "merge components below this fraction of their part's area"},
     {NULL, NULL, OPT_HEADING, "Reading the mesh:"},
     {"--format", "F", OPT_FORMAT,
@@ -646,6 +647,22 @@ static void put_num(FILE *f, double v, int digits, const char *none)
 
 /* ---- -o and --seg -------------------------------------------------------- */
 
+/* With --split-cut-triangles: the split mesh, each piece with its own label. */
+static int write_split_mesh(run *r, const char *path, const mdc_split_mesh *sm)
+{
+    mdc_mesh_params mp;
+    mdc_mesh *cut = NULL;
+    mdc_diag d;
+    mdc_status st;
+    MDC_MESH_PARAMS_INIT(&mp);
+    mp.cleanup = 0; /* keep every piece, in order, so that the labels line up */
+    st = mdc_mesh_create(sm->positions, MDC_FLOAT64, sm->vertex_count, 0, sm->triangles, sm->triangle_count, &mp,
+                         &cut, &d);
+    if (st == MDC_OK) st = mdc_mesh_write_file(cut, path, MDC_FORMAT_AUTO, sm->labels, NULL, &d);
+    mdc_mesh_free(cut);
+    return st == MDC_OK ? 0 : fail_diag(r, path, st, &d);
+}
+
 static int write_mesh(run *r, const char *path)
 {
     const mdc_mesh *m = r->mesh;
@@ -654,6 +671,12 @@ static int write_mesh(run *r, const char *path)
     uint32_t *labels = (uint32_t *)malloc((nf ? nf : 1) * sizeof *labels);
     mdc_diag d;
     mdc_status st;
+    mdc_split_mesh sm;
+    sm.struct_size = sizeof sm;
+    if (mdc_decomp_get_split_mesh(r->decomp, &sm) == MDC_OK) {
+        free(labels);
+        return write_split_mesh(r, path, &sm);
+    }
     if (!labels) return fail(r, EXIT_BAD_INPUT, "%s: out of memory", path);
     /* the writers colour kept triangles; each takes its input face's label */
     for (size_t t = 0; t < nf; ++t) labels[t] = in_labels[map[t]];

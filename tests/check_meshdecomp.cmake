@@ -197,6 +197,27 @@ foreach(_mesh IN LISTS MESHES)
     endif()
   endforeach()
 
+  # --split-cut-triangles: -o writes the split mesh, with the kept mesh's
+  # boundary and topology and, once there is a cut, more triangles
+  _run("${_in}" --quiet --split-cut-triangles -o "${_w}_split.ply")
+  if(NOT _rc STREQUAL "0")
+    _fail("${_mesh}: --split-cut-triangles -o .ply: exit ${_rc}: ${_err}")
+  endif()
+  execute_process(COMMAND "${MESHINFO}" --json "${_in}" OUTPUT_VARIABLE _iin)
+  execute_process(COMMAND "${MESHINFO}" --json "${_w}_split.ply" RESULT_VARIABLE _irc OUTPUT_VARIABLE _iout)
+  foreach(_k boundary_edges nonmanifold_edges closed_parts)
+    string(REGEX MATCH "\"${_k}\":([0-9]+)" _m "${_iin}")
+    set(_want "${CMAKE_MATCH_1}")
+    string(REGEX MATCH "\"${_k}\":([0-9]+)" _m "${_iout}")
+    if(NOT _irc STREQUAL "0" OR NOT CMAKE_MATCH_1 STREQUAL _want)
+      _fail("${_mesh}_split.ply: ${_k} '${CMAKE_MATCH_1}', want ${_want} (meshinfo exit ${_irc})")
+    endif()
+  endforeach()
+  string(REGEX MATCH "\"faces\":([0-9]+)" _m "${_iout}")
+  if(_ncomp GREATER 1 AND NOT CMAKE_MATCH_1 GREATER _n_kept_faces)
+    _fail("${_mesh}_split.ply: ${CMAKE_MATCH_1} faces, not more than the ${_n_kept_faces} kept")
+  endif()
+
   # no output option: a summary on stdout
   _run("${_in}" --quiet)
   if(NOT _rc STREQUAL "0" OR NOT _out MATCHES "components: ${_ncomp}\n")
