@@ -47,3 +47,16 @@ if(TARGET segcompare AND EXISTS "${_mdc_psb_dir}/psb_plier_201.obj")
            "${_mdc_psb_dir}/seg/psb_ant_81/81_0.seg" "${_seg}/201_1.seg")
   set_tests_properties(segcompare_bad_input_status PROPERTIES WILL_FAIL ON)
 endif()
+
+# The paper's decomposer through the harness, with issue 6's PSB goal: a
+# mean RI error of at most 0.15 over the four models and none above 0.25,
+# and every gated synthetic shape with its exact part count (the animal and
+# the hand are scored by RI in tests/test_decompose.c instead). Without the
+# shared data only the shapes run.
+add_test(NAME quality_li2001_psb
+  COMMAND quality --decomposer li2001 --no-shapes --psb-dir "${_mdc_psb_dir}"
+          --psb-ri-mean 0:0.15 --max-ri 0.25)
+add_test(NAME quality_li2001_shapes
+  COMMAND quality --decomposer li2001 --no-psb --exact-parts
+          --shapes capsule,step,neck,bent,dumbbell,y,jack4,jack6,table)
+set_tests_properties(quality_li2001_psb quality_li2001_shapes PROPERTIES TIMEOUT 300)
