@@ -23,6 +23,9 @@
 #include <string.h>
 
 #define NONE UINT32_MAX
+#ifndef SKIP_SHARE
+#define SKIP_SHARE 0.5
+#endif
 #define PI 3.14159265358979323846
 /* A limb cut off at a junction forked the tube there when its cross-
  * section was at least this share of the section the sweep through the
@@ -249,8 +252,11 @@ static size_t transitions(const double *t, const double *g, const double *rho, c
          * where the outline opens is the sweep running into surface that
          * is already assigned: neither is a narrowing of the shape. */
         if (sign < 0 && gap) {
+            /* only the fall itself counts: the outline opening past the
+             * narrowest point (limbs cut off beyond a neck) does not make
+             * the neck less real */
             double gmax = 0.0;
-            for (size_t k = a; k <= b; ++k)
+            for (size_t k = a; k <= cut; ++k)
                 if (gap[k] > gmax) gmax = gap[k];
             if (gmax >= 0.15) {
                 i = j + 1;
@@ -399,6 +405,7 @@ size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const d
             trans x;
             if (j >= end2 || (i < n1 && tr[i].cut <= tr[j].cut)) x = tr[i++];
             else x = tr[j++];
+            if (x.cut < cp->min_cut) continue;
             if (na > 0 && t[x.cut] - t[all[na - 1].cut] < r1[all[na - 1].cut] && x.sign == all[na - 1].sign)
                 continue;
             all[na++] = x;
@@ -460,6 +467,7 @@ typedef struct sstate {
     double *vd;           /* nv: cached signed distance to the plane */
     uint32_t plane_id;
     double *tnorm;        /* 3 nf: unit triangle normals */
+    double *part_area;    /* per mesh part, normalized frame */
     seg *segs;            /* one loop in walking order */
     size_t nseg, cseg;
     vec32 front, nfront, stack, visited;
@@ -1106,12 +1114,14 @@ static int extract(sstate *s, uint32_t b, double *scratch_d, uint32_t *cuts, uin
     mdc__crit_params cp;
     size_t nc;
     uint32_t prev = 0;
-    int entered = 0;
+    int entered = 0, retried = 0;
+    uint32_t last_min_cut = 0;
     cp.measure = d->params.measure;
     cp.smoothing = d->params.smoothing;
     cp.smoothing_width = d->params.smoothing_width;
     cp.jump = d->params.critical_jump;
     cp.noise = d->params.noise_threshold;
+    cp.min_cut = 0;
     {
         /* keep the junctions the sweep passed, as (sample, vertex) */
         size_t w = 0;
@@ -1125,19 +1135,38 @@ static int extract(sstate *s, uint32_t b, double *scratch_d, uint32_t *cuts, uin
         s->nfork = w;
         /* fork_at holds pairs; the analysis reads the samples at even slots */
     }
-    nc = mdc__critical_points(&cp, s->st, s->sf, s->sf2, s->sh, s->sg, s->ns, s->fork_at,
-                              s->fork_size, s->nfork, s->sfs, cuts, kinds, &entered, scratch_d);
-    if (nc > 0) {
+    for (;;) {
         /* A branch's first piece is the part its own ATLs stand for: a
          * piece far larger than that comes from a short branch in the
          * middle of something big (a spur of a sheet's medial tree) whose
-         * plane wandered across it. Such a branch cuts nothing. */
+         * plane wandered across it. Such a branch cuts nothing. A first
+         * piece too small to stand as a component (it would be merged)
+         * is a detail of the part's end (toes before a foot, fingers
+         * before a hand): the analysis looks past it, since stopping
+         * there would lose the cut where the limb meets the body. */
         double area = 0.0;
+        nc = mdc__critical_points(&cp, s->st, s->sf, s->sf2, s->sh, s->sg, s->ns, s->fork_at, s->fork_size,
+                                  s->nfork, s->sfs, cuts, kinds, &entered, scratch_d);
+        if (nc == 0) break;
         for (size_t i = 0; i < s->visited.n; ++i) {
             uint32_t tt = s->visited.v[i];
             if (d->tri_comp[tt] == NONE && s->front_at[tt] <= cuts[0]) area += s->area[tt];
         }
-        if (area > PIECE_SHARE * d->br.weight[b]) nc = 0;
+        if (cp.min_cut > 0 && area > 0.5 * s->part_area[d->br.part[b]]) {
+            /* looking past the small piece found no limb, only most of
+             * the part: the small piece was where this branch's part
+             * starts after all */
+            cp.min_cut = last_min_cut;
+            retried = 1;
+            continue;
+        }
+        if (area > PIECE_SHARE * d->br.weight[b]) {
+            nc = 0;
+            break;
+        }
+        if (retried || area >= SKIP_SHARE * d->params.min_component_area * s->part_area[d->br.part[b]]) break;
+        last_min_cut = cp.min_cut;
+        cp.min_cut = cuts[0] + 1;
     }
     for (size_t j = 0; j < nc; ++j) {
         uint32_t c = cuts[j], id = (uint32_t)s->ncomp;
@@ -1201,7 +1230,7 @@ static void sstate_free(sstate *s)
     void *a[] = {s->stamp, s->front_at, s->state, s->nbelow, s->valid, s->area, s->secstamp,
                  s->segs, s->front.v, s->nfront.v, s->stack.v, s->visited.v, s->st,
                  s->sf, s->sf2, s->sg, s->sp, s->sn, s->sfs, s->sh, s->comp_branch, s->comp_t0,
-                 s->comp_t1, s->comp_plane, s->limb, s->fork_at, s->fork_size, s->vd_id, s->vd, s->tnorm};
+                 s->comp_t1, s->comp_plane, s->limb, s->fork_at, s->fork_size, s->vd_id, s->vd, s->tnorm, s->part_area};
     for (size_t i = 0; i < sizeof a / sizeof a[0]; ++i) mdc__free(al, a[i]);
     mdc__buf_free(al, &s->all);
 }
@@ -1233,15 +1262,17 @@ mdc_status mdc__sweep_all(mdc_decomp *d, const mdc__progress *prog, mdc_diag *di
     s.vd_id = (uint32_t *)mdc__calloc_array(al, m->nv ? m->nv : 1, sizeof(uint32_t));
     s.vd = (double *)mdc__malloc_array(al, m->nv ? m->nv : 1, sizeof(double));
     s.tnorm = (double *)mdc__malloc_array(al, m->nf ? m->nf : 1, 3 * sizeof(double));
+    s.part_area = (double *)mdc__calloc_array(al, m->nparts ? m->nparts : 1, sizeof(double));
     d->sw.sample_off = (uint32_t *)mdc__calloc_array(al, d->br.nb + 1, sizeof(uint32_t));
     if (!d->tri_comp || !s.stamp || !s.front_at || !s.state || !s.nbelow || !s.valid || !s.area || !s.secstamp ||
-        !s.limb || !s.vd_id || !s.vd || !s.tnorm || !d->sw.sample_off)
+        !s.limb || !s.vd_id || !s.vd || !s.tnorm || !s.part_area || !d->sw.sample_off)
         goto done;
     memset(d->tri_comp, 0xff, (m->nf ? m->nf : 1) * sizeof(uint32_t));
     for (size_t t = 0; t < m->nf; ++t) {
         const uint32_t *tv = m->tri + 3 * t;
         s.valid[t] = (uint8_t)(tv[0] != tv[1] && tv[1] != tv[2] && tv[0] != tv[2]);
         s.area[t] = tri_area(d->q, tv);
+        s.part_area[m->face_part[t]] += s.area[t];
         tri_normal(d->q, tv, s.tnorm + 3 * t);
     }
     s.median_edge = median_edge_length(al, m, d->q);

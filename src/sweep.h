@@ -36,6 +36,8 @@ typedef struct mdc__crit_params {
     uint32_t smoothing_width;
     double jump;      /* relative change of F that is a real change */
     double noise;     /* relative noise floor of F */
+    uint32_t min_cut; /* transitions that would cut before this sample are
+                         passed over (0: none) */
 } mdc__crit_params;
 
 size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const double *f,

@@ -7,6 +7,8 @@
 #include "meshdecomp/meshdecomp_experimental.h"
 #include "test.h"
 
+#include <float.h>
+
 typedef struct gate {
     const char *name;
     uint32_t parts;
@@ -558,6 +560,129 @@ TEST(scale_invariance)
     run_free(&r);
 }
 
+/* The limbs of a real mesh, by where they are: the faces in each of the
+ * `nq` regions (in[f] = region, or -1) must lie mostly (90%) in one
+ * component, the regions' components must differ, and none may be the
+ * component of the body region (body[f] nonzero). Returns 0 on success,
+ * else a line number to report. */
+static int limbs_separate(const mdc_decomp *d, const int *in, const uint8_t *body, size_t nf, int nq)
+{
+    const uint32_t *l = mdc_decomp_face_labels(d);
+    const size_t nc = mdc_decomp_component_count(d);
+    uint32_t best[8];
+    size_t *count = (size_t *)calloc(nc * (size_t)(nq + 1), sizeof(size_t));
+    size_t total[9] = {0};
+    int bad = 0;
+    if (!count || nq > 8) {
+        free(count);
+        return __LINE__;
+    }
+    for (size_t f = 0; f < nf; ++f) {
+        int q = body[f] ? nq : in[f];
+        if (q < 0) continue;
+        count[(size_t)q * nc + l[f]]++;
+        total[q]++;
+    }
+    for (int q = 0; q <= nq; ++q) {
+        size_t bi = 0;
+        for (size_t c = 1; c < nc; ++c)
+            if (count[(size_t)q * nc + c] > count[(size_t)q * nc + bi]) bi = c;
+        if (q < nq) {
+            best[q] = (uint32_t)bi;
+            if (10 * count[(size_t)q * nc + bi] < 9 * total[q]) bad = __LINE__;
+        } else {
+            for (int r = 0; r < nq; ++r)
+                if (best[r] == bi) bad = __LINE__;
+        }
+    }
+    for (int q = 0; q < nq; ++q)
+        for (int r = q + 1; r < nq; ++r)
+            if (best[q] == best[r]) bad = __LINE__;
+    free(count);
+    return bad;
+}
+
+/* The cow's four legs and the man's two legs are parts of their own: the
+ * sweep looks past a first piece too small to stand (hooves, toes)
+ * instead of stopping at it. */
+TEST(limbs_of_real_meshes)
+{
+    static const struct {
+        const char *dir, *name;
+        int up, side, depth; /* axes */
+        double below;        /* leg faces: centroid below this share of the height */
+        int nq;              /* 4: by the signs along side and depth; 2: along side */
+    } cases[] = {
+        {MDC_TEST_DATA_DIR, "cow", 1, 0, 2, 0.22, 4},
+        {MDC_TEST_SHARED_DIR "/data/meshes", "man", 2, 0, 1, 0.35, 2},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        char path[512];
+        mdc_mesh *m = NULL;
+        mdc_decomp *d = NULL;
+        mdc_mesh_stats st;
+        const double *p;
+        const uint32_t *tri, *fm;
+        size_t nf, nin;
+        int *in, why;
+        uint8_t *body;
+        double lo, hi, mid_side = 0.0, mid_depth = 0.0;
+        snprintf(path, sizeof path, "%s/%s.obj", cases[i].dir, cases[i].name);
+        if (mdc_mesh_read_file(path, MDC_FORMAT_AUTO, NULL, &m, NULL) != MDC_OK) {
+            printf("  skip: no %s\n", path);
+            continue;
+        }
+        ASSERT_STATUS(mdc_decompose(m, NULL, &d, NULL), MDC_OK);
+        st.struct_size = sizeof st;
+        ASSERT_STATUS(mdc_mesh_get_stats(m, &st), MDC_OK);
+        lo = st.bbox_min[cases[i].up];
+        hi = st.bbox_max[cases[i].up];
+        p = mdc_mesh_positions(m);
+        tri = mdc_mesh_triangles(m);
+        fm = mdc_mesh_face_map(m);
+        nf = mdc_mesh_triangle_count(m);
+        nin = mdc_mesh_input_face_count(m);
+        in = (int *)malloc(nin * sizeof(int));
+        body = (uint8_t *)calloc(nin, 1);
+        ASSERT_TRUE(in && body);
+        for (size_t f = 0; f < nin; ++f) in[f] = -1;
+        /* the legs split at the middle of the lower faces' extent */
+        {
+            double smin = DBL_MAX, smax = -DBL_MAX, dmin = DBL_MAX, dmax = -DBL_MAX;
+            for (size_t t = 0; t < nf; ++t) {
+                double c[3] = {0, 0, 0};
+                for (int k = 0; k < 3; ++k)
+                    for (int a = 0; a < 3; ++a) c[a] += p[3 * (size_t)tri[3 * t + k] + a] / 3.0;
+                if (c[cases[i].up] > lo + cases[i].below * (hi - lo)) continue;
+                if (c[cases[i].side] < smin) smin = c[cases[i].side];
+                if (c[cases[i].side] > smax) smax = c[cases[i].side];
+                if (c[cases[i].depth] < dmin) dmin = c[cases[i].depth];
+                if (c[cases[i].depth] > dmax) dmax = c[cases[i].depth];
+            }
+            mid_side = 0.5 * (smin + smax);
+            mid_depth = 0.5 * (dmin + dmax);
+        }
+        for (size_t t = 0; t < nf; ++t) {
+            double c[3] = {0, 0, 0}, h;
+            for (int k = 0; k < 3; ++k)
+                for (int a = 0; a < 3; ++a) c[a] += p[3 * (size_t)tri[3 * t + k] + a] / 3.0;
+            h = (c[cases[i].up] - lo) / (hi - lo);
+            if (h > 0.5 && h < 0.7) body[fm[t]] = 1;
+            if (h > cases[i].below) continue;
+            in[fm[t]] = (c[cases[i].side] > mid_side) + (cases[i].nq == 4 ? 2 * (c[cases[i].depth] > mid_depth) : 0);
+        }
+        why = limbs_separate(d, in, body, nin, cases[i].nq);
+        printf("  %s: %zu components, legs %s\n", cases[i].name, mdc_decomp_component_count(d),
+               why ? "not separate" : "each their own part");
+        if (why) printf("  (limbs_separate line %d)\n", why);
+        ASSERT_EQ(why, 0);
+        free(in);
+        free(body);
+        mdc_decomp_free(d);
+        mdc_mesh_free(m);
+    }
+}
+
 int main(void)
 {
     RUN(exact_part_counts);
@@ -571,5 +696,6 @@ int main(void)
     RUN(labels_cover_dropped_faces);
     RUN(split_cut_triangles);
     RUN(scale_invariance);
+    RUN(limbs_of_real_meshes);
     return TEST_FINISH();
 }
