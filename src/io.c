@@ -288,11 +288,13 @@ int mdc__liner_next(mdc__liner *lr, const char **ls, const char **le, mdc_status
     nl = (const char *)memchr(s, '\n', (size_t)(lr->e - s));
     end = nl ? nl : lr->e;
     lr->b = nl ? nl + 1 : lr->e;
-    lr->line++;
+    /* counted only once it is read: callers report line + 1 for a line
+     * that fails, whether it is too long or could not be read */
     if ((size_t)(end - s) > lr->max_line) {
         *st = MDC_ERROR_LIMIT_EXCEEDED;
         return -1;
     }
+    lr->line++;
     if (end > s && end[-1] == '\r') --end;
     *ls = s;
     *le = end;

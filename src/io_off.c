@@ -131,8 +131,10 @@ static mdc_status off_read(const mdc__alloc *al, const mdc_mesh_params *pr, off 
         return off_fail(o, MDC_ERROR_LIMIT_EXCEEDED, MDC_DIAG_NONE,
                         "%llu faces exceed max_faces (%llu)", (unsigned long long)nf,
                         (unsigned long long)pr->max_faces);
-    /* the smallest vertex line is "0 0 0\n", the smallest face "3 0 0 0\n" */
+    /* the smallest vertex line is "0 0 0\n", the smallest face "3 0 0 0\n";
+     * the last line may lack its newline */
     need = nv * 6 + nf * 8;
+    if (need > 0) --need;
     if (need > mdc__liner_remaining(&o->lr))
         return off_fail(o, MDC_ERROR_TRUNCATED, MDC_DIAG_NONE,
                         "the counts declare %llu vertices and %llu faces (at least %llu bytes) "

@@ -277,7 +277,9 @@ static mdc_status ply_header(ply *P)
                     else
                         rec += tsize[pp->type];
                 }
-                if ((rec && els[i].count > (UINT64_MAX - need) / rec) || need + rec * els[i].count > have)
+                /* (in ascii the file's last value may lack its separator) */
+                if ((rec && els[i].count > (UINT64_MAX - need) / rec) ||
+                    need + rec * els[i].count > have + (P->enc == ENC_ASCII ? 1u : 0u))
                     return ply_fail(P, MDC_ERROR_TRUNCATED, els[i].line, MDC_DIAG_NONE, MDC_DIAG_NONE,
                                     "element '%s' declares %llu records, more than the %llu bytes "
                                     "that follow can hold",

@@ -33,7 +33,11 @@ static mdc_status seg_read(const mdc__alloc *al, mdc__in *in, size_t expected,
         mdc__num r;
         int t = mdc__liner_token(&lr, 0, &b, &e, &st);
         if (t < 0) {
-            mdc__in_fail(in, st, lr.line + 1, SEG_MAX_LINE, diag);
+            if (st == MDC_ERROR_LIMIT_EXCEEDED)
+                mdc__fail(diag, st, lr.line + 1, MDC_DIAG_NONE, MDC_DIAG_NONE,
+                          "line is longer than %u bytes, more than any label needs", (unsigned)SEG_MAX_LINE);
+            else
+                mdc__in_fail(in, st, lr.line + 1, SEG_MAX_LINE, diag);
             goto fail;
         }
         if (t == 0) break;

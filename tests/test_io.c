@@ -807,6 +807,61 @@ TEST(long_lines_against_the_limit)
     free(s);
 }
 
+/* Minimal records with no final newline are whole files, and a line over
+ * max_line_length is reported at its own line, in every text reader. */
+TEST(minimal_files_and_long_line_positions)
+{
+    static const char *minimal[] = {
+        "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2",
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2",
+    };
+    static const struct {
+        const char *head, *tail;
+        mdc_format f;
+        uint64_t line;
+    } longs[] = {
+        {"OFF\n3 1 0\n0 0 0\n1 0 0\n", "\n0 1 0\n3 0 1 2\n", MDC_FORMAT_OFF, 5},
+        {"ply\nformat ascii 1.0\ncomment ", "\nelement vertex 0\nend_header\n", MDC_FORMAT_PLY_ASCII, 3},
+        {"solid x\nfacet normal 0 0 1 ", "\n", MDC_FORMAT_STL_ASCII, 2},
+    };
+    mdc_mesh *m = NULL;
+    mdc_diag d;
+    mdc_mesh_params p;
+    for (size_t i = 0; i < sizeof minimal / sizeof minimal[0]; ++i) {
+        ASSERT_STATUS(mdc_mesh_read_memory(minimal[i], strlen(minimal[i]), MDC_FORMAT_AUTO, NULL, &m, &d), MDC_OK);
+        ASSERT_EQ(mdc_mesh_triangle_count(m), 1);
+        mdc_mesh_free(m);
+        m = NULL;
+    }
+    MDC_MESH_PARAMS_INIT(&p);
+    p.max_line_length = 64;
+    for (size_t i = 0; i < sizeof longs / sizeof longs[0]; ++i) {
+        char buf[512];
+        size_t k = (size_t)snprintf(buf, sizeof buf, "%s", longs[i].head);
+        memset(buf + k, '7', 100);
+        k += 100;
+        k += (size_t)snprintf(buf + k, sizeof buf - k, "%s", longs[i].tail);
+        ASSERT_STATUS(mdc_mesh_read_memory(buf, k, longs[i].f, &p, &m, &d), MDC_ERROR_LIMIT_EXCEEDED);
+        ASSERT_EQ(d.line, longs[i].line);
+    }
+    {
+        /* a label file's line limit is its own, and named as such */
+        size_t n = (2u << 20) + 8;
+        char *buf = (char *)malloc(n);
+        uint32_t *labels = NULL;
+        size_t count = 0;
+        ASSERT_TRUE(buf != NULL);
+        memcpy(buf, "0\n1\n", 4);
+        memset(buf + 4, '1', n - 5);
+        buf[n - 1] = '\n';
+        ASSERT_STATUS(mdc_seg_read_memory(buf, n, 0, NULL, &labels, &count, &d), MDC_ERROR_LIMIT_EXCEEDED);
+        ASSERT_EQ(d.line, 3);
+        ASSERT_TRUE(strstr(d.message, "max_line_length") == NULL);
+        free(buf);
+    }
+}
+
 TEST(limits_stop_before_allocating)
 {
     mdc_mesh_params p;
@@ -1220,6 +1275,7 @@ int main(void)
     RUN(shared_hostile_files_match_their_manifest);
     RUN(file_windows_read_like_memory);
     RUN(long_lines_against_the_limit);
+    RUN(minimal_files_and_long_line_positions);
     RUN(limits_stop_before_allocating);
     RUN(round_trips_through_every_writer);
     RUN(writer_errors);

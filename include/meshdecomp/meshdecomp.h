@@ -157,8 +157,9 @@ MDC_API const char *mdc_format_name(mdc_format format);
 MDC_API mdc_format mdc_format_from_path(const char *path);
 
 /* Sniffs the format of the first `size` bytes of a file: OBJ, OFF, PLY
- * (with its encoding; MDC_FORMAT_PLY when the format line lies beyond the
- * bytes given), ASCII or binary STL. A binary STL is recognised when
+ * (with its encoding; plain MDC_FORMAT_PLY when the format line lies beyond
+ * the bytes given, names no known encoding, or follows end_header), ASCII
+ * or binary STL. A binary STL is recognised when
  * 84 + 50 * its triangle count equals `size`, which is tried before the
  * word "solid" is trusted. Returns MDC_FORMAT_AUTO when nothing matches
  * (an OFF file without its optional keyword is known by its extension
@@ -203,10 +204,11 @@ MDC_API void mdc_mesh_params_init(mdc_mesh_params *params, size_t struct_size);
  *  stride:    bytes between points; 0 means tightly packed (3 * scalar size).
  *  indices:   3 * triangle_count vertex indices, 0-based.
  * Fails with MDC_ERROR_INDEX_OUT_OF_RANGE (diag.face = the triangle),
- * MDC_ERROR_NON_FINITE (a NaN or infinite coordinate of a vertex that a
- * triangle uses), MDC_ERROR_LIMIT_EXCEEDED (counts above the limits),
+ * MDC_ERROR_NON_FINITE (a NaN or infinite coordinate of any vertex, used
+ * or not), MDC_ERROR_LIMIT_EXCEEDED (counts above the limits),
  * MDC_ERROR_EMPTY_MESH (triangle_count == 0), MDC_ERROR_INVALID_ARGUMENT
- * (NULL arrays, bad stride or type) or MDC_ERROR_OUT_OF_MEMORY. When
+ * (NULL arrays, bad stride or type, a weld_tolerance outside its range),
+ * MDC_ERROR_STRUCT_SIZE (params) or MDC_ERROR_OUT_OF_MEMORY. When
  * cleanup drops every triangle the mesh is still created, with no triangles:
  * the decomposition of such a mesh is one component. */
 MDC_API mdc_status mdc_mesh_create(const void *positions, mdc_scalar_type type,
@@ -222,7 +224,10 @@ MDC_API mdc_status mdc_mesh_create(const void *positions, mdc_scalar_type type,
  * Polygons are fan-triangulated: face (a,b,c,d) gives (a,b,c), (a,c,d). Each
  * resulting triangle is one "input face". STL shares no vertices: each facet
  * gives three, which the cleanup welds (with cleanup 0 they stay apart).
- * The file is read in windows of 1 MiB, never whole. Fails with
+ * A file is read in windows of 1 MiB (larger only for a longer line), never
+ * whole; input whose size cannot be learnt (a pipe) is read whole. Fails
+ * with MDC_ERROR_INVALID_ARGUMENT (NULL path or out, an unknown format
+ * value, bad params), MDC_ERROR_STRUCT_SIZE (params),
  * MDC_ERROR_IO (cannot open or read), MDC_ERROR_UNKNOWN_FORMAT,
  * MDC_ERROR_PARSE, MDC_ERROR_TRUNCATED (a count in a header that the bytes
  * cannot hold, or data that stops early), MDC_ERROR_INDEX_OUT_OF_RANGE,
@@ -232,7 +237,8 @@ MDC_API mdc_status mdc_mesh_create(const void *positions, mdc_scalar_type type,
  * 4D OFF, PLY other than 1.0), MDC_ERROR_EMPTY_MESH (no faces) or
  * MDC_ERROR_OUT_OF_MEMORY. Errors carry the 1-based line (text, and the
  * header of a binary PLY) or the byte offset (binary) in diag. Numbers are
- * read independently of the locale. */
+ * read independently of the locale. docs/formats.md lists what each reader
+ * accepts and refuses. */
 MDC_API mdc_status mdc_mesh_read_file(const char *path, mdc_format format,
                                       const mdc_mesh_params *params,
                                       mdc_mesh **out, mdc_diag *diag);
@@ -357,8 +363,9 @@ typedef int (*mdc_write_fn)(void *user, const void *data, size_t size);
  * palette (the renderer's), so files and pictures agree. OBJ groups list
  * the faces label by label in increasing label order, each group in face
  * order. A binary STL header never begins with "solid". Fails with
- * MDC_ERROR_INVALID_ARGUMENT, MDC_ERROR_IO (the sink refused) or
- * MDC_ERROR_OUT_OF_MEMORY (through the mesh's allocator). */
+ * MDC_ERROR_INVALID_ARGUMENT, MDC_ERROR_STRUCT_SIZE (params), MDC_ERROR_IO
+ * (the sink refused) or MDC_ERROR_OUT_OF_MEMORY (through the mesh's
+ * allocator). */
 MDC_API mdc_status mdc_mesh_write(const mdc_mesh *mesh, mdc_format format,
                                   const uint32_t *labels,
                                   const mdc_write_params *params,
@@ -387,7 +394,8 @@ MDC_API mdc_status mdc_seg_read_memory(const void *data, size_t size,
                                        const mdc_allocator *allocator,
                                        uint32_t **labels, size_t *count,
                                        mdc_diag *diag);
-/* As mdc_seg_read_memory, from a file. */
+/* As mdc_seg_read_memory, from a file, read whole: MDC_ERROR_IO also when
+ * its size cannot be learnt (a pipe). */
 MDC_API mdc_status mdc_seg_read_file(const char *path, size_t expected_count,
                                      const mdc_allocator *allocator,
                                      uint32_t **labels, size_t *count,
