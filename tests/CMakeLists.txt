@@ -144,3 +144,26 @@ foreach(_case fan_closed_100k copies_1e6_cleanup coincident_vertices sliver_clea
   add_test(NAME robust_${_case} COMMAND test_robust ${_case})
   set_tests_properties(robust_${_case} PROPERTIES TIMEOUT 120)
 endforeach()
+# Allocation failure at every N and cancellation at every progress call,
+# over the whole pipeline.
+mdc_add_test(failure TIMEOUT 900)
+# Threads: concurrent decompositions and readers of one handle; .ci/run also
+# builds it alone with -DMDC_SANITIZE=thread (clang) for ThreadSanitizer.
+find_package(Threads)
+mdc_add_test(threads TIMEOUT 600)
+if(Threads_FOUND)
+  target_link_libraries(test_threads PRIVATE Threads::Threads)
+endif()
+set_tests_properties(threads PROPERTIES SKIP_RETURN_CODE 77)
+# valgrind memcheck on every example program: 0 errors, 0 bytes in use at
+# exit. Skipped (77) without valgrind; not in sanitizer builds, whose
+# programs valgrind cannot run.
+if(NOT MDC_SANITIZE AND TARGET meshinfo AND TARGET meshdecomp_cli AND TARGET mkshape AND TARGET segcompare)
+  find_program(MDC_VALGRIND valgrind)
+  add_executable(valgrind_examples valgrind_examples.c)
+  target_compile_options(valgrind_examples PRIVATE ${MDC_WARNINGS})
+  add_test(NAME valgrind_examples COMMAND valgrind_examples "${MDC_VALGRIND}"
+    ${CMAKE_CURRENT_BINARY_DIR}/valgrind_examples.work ${PROJECT_SOURCE_DIR}/data/hand.obj
+    $<TARGET_FILE:meshinfo> $<TARGET_FILE:meshdecomp_cli> $<TARGET_FILE:mkshape> $<TARGET_FILE:segcompare>)
+  set_tests_properties(valgrind_examples PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()
