@@ -78,14 +78,16 @@ static int merge_small(cstate *cs, mdc_decomp *d, double rel)
     const mdc_mesh *m = cs->m;
     mdc__heap h;
     double *acc = NULL;
-    uint32_t *touched = NULL;
+    uint32_t *touched = NULL, *estamp = NULL;
     size_t ntouched = 0;
     int ok = 0;
     if (cs->nc < 2) return 1;
     if (!mdc__heap_init(cs->al, &h, cs->nc)) return 0;
     acc = (double *)mdc__calloc_array(cs->al, cs->nc, sizeof(double));
     touched = (uint32_t *)mdc__malloc_array(cs->al, cs->nc, sizeof(uint32_t));
-    if (!acc || !touched) goto done;
+    estamp = (uint32_t *)mdc__malloc_array(cs->al, m->ne ? m->ne : 1, sizeof(uint32_t));
+    if (!acc || !touched || !estamp) goto done;
+    memset(estamp, 0xff, (m->ne ? m->ne : 1) * sizeof(uint32_t));
     /* every component is looked at once, smallest first: small ones merge,
      * and so do slivers (see below) of any size */
     for (size_t c = 0; c < cs->nc; ++c)
@@ -100,9 +102,12 @@ static int merge_small(cstate *cs, mdc_decomp *d, double rel)
             for (int k = 0; k < 3; ++k) {
                 uint32_t e = m->face_edge[3 * (size_t)t + k];
                 double l = -1.0;
+                /* an edge is counted once per component: with many
+                 * triangles on one edge, once per pair would be quadratic */
+                if (estamp[e] == c) continue;
+                estamp[e] = c;
                 for (uint32_t i = m->edge_face_off[e]; i < m->edge_face_off[e + 1]; ++i) {
                     uint32_t g = m->edge_face[i], o;
-                    if (g == t) continue;
                     o = find(cs->parent, d->tri_comp[g]);
                     if (o == c) continue;
                     if (l < 0) l = edge_len(d->q, m, e);
@@ -145,6 +150,7 @@ done:
     mdc__heap_free(cs->al, &h);
     mdc__free(cs->al, acc);
     mdc__free(cs->al, touched);
+    mdc__free(cs->al, estamp);
     return ok;
 }
 
@@ -155,6 +161,7 @@ mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_
     const size_t nf = m->nf, ninput = m->input_nf;
     cstate cs;
     uint32_t *stack = NULL, *newid = NULL, *fill = NULL, *made = NULL;
+    uint8_t *edone = NULL;
     double *wsum = NULL;
     size_t nsweep = d->ncomp, nleft = 0, nfinal = 0, extra = 0;
     mdc_component_info *comp = NULL;
@@ -168,8 +175,12 @@ mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_
 
     /* leftovers by connectivity (through edges), numbered after the sweep's */
     stack = (uint32_t *)mdc__malloc_array(al, nf ? nf : 1, sizeof(uint32_t));
-    if (!stack) goto done;
+    edone = (uint8_t *)mdc__calloc_array(al, m->ne ? m->ne : 1, 1);
+    if (!stack || !edone) goto done;
     {
+        /* each edge's triangles are looked at once: an edge that many
+         * triangles share (copies, with cleanup off) would otherwise be
+         * scanned once per triangle */
         uint32_t next_id = (uint32_t)nsweep;
         for (size_t s0 = 0; s0 < nf; ++s0) {
             size_t sp = 0;
@@ -180,6 +191,8 @@ mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_
                 uint32_t t = stack[--sp];
                 for (int k = 0; k < 3; ++k) {
                     uint32_t e = m->face_edge[3 * (size_t)t + k];
+                    if (edone[e]) continue;
+                    edone[e] = 1;
                     for (uint32_t i = m->edge_face_off[e]; i < m->edge_face_off[e + 1]; ++i) {
                         uint32_t g = m->edge_face[i];
                         if (d->tri_comp[g] != NONE) continue;
@@ -341,6 +354,7 @@ mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_
     st = MDC_OK;
 done:
     mdc__free(al, stack);
+    mdc__free(al, edone);
     mdc__free(al, newid);
     mdc__free(al, made);
     mdc__free(al, fill);

@@ -974,6 +974,16 @@ mdc_status mdc_mesh_create(const void *positions, mdc_scalar_type type, size_t v
     if ((uint64_t)triangle_count > p.max_faces)
         return mdc__fail_simple(diag, MDC_ERROR_LIMIT_EXCEEDED, "%zu triangles exceed max_faces %llu",
                                 triangle_count, (unsigned long long)p.max_faces);
+    if (vertex_count > 1) {
+        /* the last point must lie within the address space: a stride whose
+         * (vertex_count - 1) * stride wraps would read at a wild address */
+        const size_t last = vertex_count - 1;
+        if (last > (SIZE_MAX - 3 * es) / stride ||
+            last * stride + 3 * es > UINTPTR_MAX - (uintptr_t)positions)
+            return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT,
+                                    "%zu points %zu bytes apart reach beyond the address space", vertex_count,
+                                    stride);
+    }
     if (!mdc__mul_ok(triangle_count, 3, &n3))
         return mdc__fail_simple(diag, MDC_ERROR_LIMIT_EXCEEDED, "triangle count overflows");
     pos = (double *)mdc__malloc_array(&al, vertex_count ? vertex_count : 1, 3 * sizeof(double));

@@ -23,6 +23,7 @@
 #include <string.h>
 
 #define NONE UINT32_MAX
+#define MAX_STEPS_PER_LENGTH 2048.0
 #ifndef SKIP_SHARE
 #define SKIP_SHARE 0.5
 #endif
@@ -468,6 +469,12 @@ typedef struct sstate {
     uint32_t plane_id;
     double *tnorm;        /* 3 nf: unit triangle normals */
     double *part_area;    /* per mesh part, normalized frame */
+    /* edges shared by many triangles (only without cleanup): an edge's
+     * triangles are reached once per step, and loop walks resume their
+     * scan of an edge's triangles where they left it */
+    uint32_t *reach_stamp; /* ne: step at which the edge was reached from */
+    uint32_t rstep;
+    uint32_t *ecur, *ecur_step; /* ne each, only when some edge has 3+ triangles */
     seg *segs;            /* one loop in walking order */
     size_t nseg, cseg;
     vec32 front, nfront, stack, visited;
@@ -586,6 +593,10 @@ static int reach_neighbours(sstate *s, uint32_t t0, const double *p, const doubl
         uint32_t t = s->stack.v[--s->stack.n];
         for (int k = 0; k < 3; ++k) {
             uint32_t e = m->face_edge[3 * (size_t)t + k];
+            /* what lies across an edge depends only on the plane, which
+             * holds still during a step: look once */
+            if (s->reach_stamp[e] == s->rstep) continue;
+            s->reach_stamp[e] = s->rstep;
             for (uint32_t i = m->edge_face_off[e]; i < m->edge_face_off[e + 1]; ++i) {
                 uint32_t g = m->edge_face[i];
                 double dv[3];
@@ -664,14 +675,24 @@ static int tri_cut(sstate *s, uint32_t t, const double *p, const double *n, uint
 
 /* The unassigned triangle on the other side of edge e that no loop has
  * used in this step, or NONE. */
-static uint32_t across(const sstate *s, uint32_t t, uint32_t e)
+static uint32_t across(sstate *s, uint32_t t, uint32_t e)
 {
     const mdc_mesh *m = s->m;
-    for (uint32_t i = m->edge_face_off[e]; i < m->edge_face_off[e + 1]; ++i) {
+    uint32_t i = m->edge_face_off[e], end = m->edge_face_off[e + 1];
+    /* Of a shared edge's triangles, those passed over so far in this step
+     * stay passed over (used by a loop, assigned, or the one walked from,
+     * which a loop has used): resume after them. */
+    const int many = s->ecur && end - i > 2;
+    if (many && s->ecur_step[e] == s->step) i = s->ecur[e];
+    for (; i < end; ++i) {
         uint32_t g = m->edge_face[i];
-        if (g != t && s->d->tri_comp[g] == NONE && s->valid[g] && s->secstamp[g] != s->step) return g;
+        if (g != t && s->d->tri_comp[g] == NONE && s->valid[g] && s->secstamp[g] != s->step) break;
     }
-    return NONE;
+    if (many) {
+        s->ecur_step[e] = s->step;
+        s->ecur[e] = i;
+    }
+    return i < end ? m->edge_face[i] : NONE;
 }
 
 static int edge_of(const sstate *s, uint32_t t, uint32_t e)
@@ -741,6 +762,7 @@ static int cross_section(sstate *s, const double *p, const double *n, mdc_sweep_
     if (s->step == 0) {
         /* the stamp wrapped: forget every old mark */
         memset(s->secstamp, 0, m->nf * sizeof(uint32_t));
+        if (s->ecur_step) memset(s->ecur_step, 0, m->ne * sizeof(uint32_t));
         s->step = 1;
     }
     for (size_t i = 0; i < nstart; ++i) {
@@ -1019,7 +1041,12 @@ static int sweep_branch(sstate *s, uint32_t b)
         } else {
             /* the nearest vertex above; a floor keeps a plane that turned
              * about its centre from crawling over vertices it just left */
-            const double floor_step = 0.25 * (s->median_edge > 0 ? s->median_edge : 1e-9);
+            double floor_step = 0.25 * (s->median_edge > 0 ? s->median_edge : 1e-9);
+            /* and at most MAX_STEPS_PER_LENGTH steps per branch length: a
+             * fan of thin triangles round one vertex puts a rim vertex a
+             * hair above the plane at every step, and every step looks at
+             * the whole front */
+            if (br->length[b] / MAX_STEPS_PER_LENGTH > floor_step) floor_step = br->length[b] / MAX_STEPS_PER_LENGTH;
             for (size_t i = 0; i < s->front.n; ++i) {
                 double dv[3];
                 classify(s, s->front.v[i], p, n, dv);
@@ -1036,6 +1063,10 @@ static int sweep_branch(sstate *s, uint32_t b)
 
         /* 2. the front moves: wholly-below triangles are swept, their and
          * the front's unassigned neighbours with a vertex below join */
+        if (++s->rstep == 0) {
+            memset(s->reach_stamp, 0, m->ne * sizeof(uint32_t));
+            s->rstep = 1;
+        }
         s->nfront.n = 0;
         for (size_t i = 0; i < s->front.n; ++i) {
             uint32_t tt = s->front.v[i];
@@ -1230,7 +1261,8 @@ static void sstate_free(sstate *s)
     void *a[] = {s->stamp, s->front_at, s->state, s->nbelow, s->valid, s->area, s->secstamp,
                  s->segs, s->front.v, s->nfront.v, s->stack.v, s->visited.v, s->st,
                  s->sf, s->sf2, s->sg, s->sp, s->sn, s->sfs, s->sh, s->comp_branch, s->comp_t0,
-                 s->comp_t1, s->comp_plane, s->limb, s->fork_at, s->fork_size, s->vd_id, s->vd, s->tnorm, s->part_area};
+                 s->comp_t1, s->comp_plane, s->limb, s->fork_at, s->fork_size, s->vd_id, s->vd, s->tnorm, s->part_area,
+                 s->reach_stamp, s->ecur, s->ecur_step};
     for (size_t i = 0; i < sizeof a / sizeof a[0]; ++i) mdc__free(al, a[i]);
     mdc__buf_free(al, &s->all);
 }
@@ -1263,9 +1295,15 @@ mdc_status mdc__sweep_all(mdc_decomp *d, const mdc__progress *prog, mdc_diag *di
     s.vd = (double *)mdc__malloc_array(al, m->nv ? m->nv : 1, sizeof(double));
     s.tnorm = (double *)mdc__malloc_array(al, m->nf ? m->nf : 1, 3 * sizeof(double));
     s.part_area = (double *)mdc__calloc_array(al, m->nparts ? m->nparts : 1, sizeof(double));
+    s.reach_stamp = (uint32_t *)mdc__calloc_array(al, m->ne ? m->ne : 1, sizeof(uint32_t));
+    if (m->stats.nonmanifold_edges > 0) {
+        s.ecur = (uint32_t *)mdc__malloc_array(al, m->ne, sizeof(uint32_t));
+        s.ecur_step = (uint32_t *)mdc__calloc_array(al, m->ne, sizeof(uint32_t));
+        if (!s.ecur || !s.ecur_step) goto done;
+    }
     d->sw.sample_off = (uint32_t *)mdc__calloc_array(al, d->br.nb + 1, sizeof(uint32_t));
     if (!d->tri_comp || !s.stamp || !s.front_at || !s.state || !s.nbelow || !s.valid || !s.area || !s.secstamp ||
-        !s.limb || !s.vd_id || !s.vd || !s.tnorm || !s.part_area || !d->sw.sample_off)
+        !s.limb || !s.vd_id || !s.vd || !s.tnorm || !s.part_area || !s.reach_stamp || !d->sw.sample_off)
         goto done;
     memset(d->tri_comp, 0xff, (m->nf ? m->nf : 1) * sizeof(uint32_t));
     for (size_t t = 0; t < m->nf; ++t) {
