@@ -24,6 +24,9 @@
 
 #define NONE UINT32_MAX
 #define MAX_STEPS_PER_LENGTH 2048.0
+#ifndef VERTEX_MARGIN
+#define VERTEX_MARGIN 1e-3
+#endif
 #ifndef SKIP_SHARE
 #define SKIP_SHARE 0.5
 #endif
@@ -748,6 +751,22 @@ static int walk(sstate *s, uint32_t start, uint32_t from, uint32_t via, const do
     }
 }
 
+/* The normal of a segment's triangle, turned to the same side of the loop
+ * as the loop's other normals: to the left of the walking direction in the
+ * plane. n_s then does not depend on how each triangle happens to be
+ * wound (a mesh with inconsistent orientation gives the same labels). */
+static void seg_normal(const sstate *s, const seg *sg, const double *n, double *out)
+{
+    double d[3] = {sg->b[0] - sg->a[0], sg->b[1] - sg->a[1], sg->b[2] - sg->a[2]}, left[3];
+    memcpy(out, s->tnorm + 3 * (size_t)sg->tri, 3 * sizeof(double));
+    cross3(n, d, left);
+    if (dot3(out, left) < 0.0) {
+        out[0] = -out[0];
+        out[1] = -out[1];
+        out[2] = -out[2];
+    }
+}
+
 /* Cuts the front with the plane and measures the loops of the cut, walked
  * through adjacency over unassigned triangles. */
 static int cross_section(sstate *s, const double *p, const double *n, mdc_sweep_measure measure,
@@ -807,8 +826,8 @@ static int cross_section(sstate *s, const double *p, const double *n, mdc_sweep_
             for (int c = 0; c < 3; ++c) area2[c] += c3[c];
             if (k + 1 < no || (closed && no > 1)) {
                 double n1[3], n2[3], x[3];
-                memcpy(n1, s->tnorm + 3 * (size_t)sg->tri, sizeof n1);
-                memcpy(n2, s->tnorm + 3 * (size_t)s->segs[(k + 1) % no].tri, sizeof n2);
+                seg_normal(s, sg, n, n1);
+                seg_normal(s, &s->segs[(k + 1) % no], n, n2);
                 cross3(n1, n2, x);
                 for (int c = 0; c < 3; ++c) nsum[c] += x[c];
             }
@@ -1054,6 +1073,10 @@ static int sweep_branch(sstate *s, uint32_t b)
                     if (dv[k] > floor_step && dv[k] < delta) delta = dv[k];
             }
             if (delta == DBL_MAX) delta = floor_step;
+            /* just past that vertex, not through it: a vertex on the plane
+             * would fall below or above by rounding, and so by the mesh's
+             * scale and position (labels must not depend on them) */
+            else delta += VERTEX_MARGIN * s->median_edge;
         }
         if (!(delta > 0.0)) delta = 1e-9;
         for (int c = 0; c < 3; ++c) p[c] += delta * n[c];

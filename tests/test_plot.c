@@ -46,10 +46,13 @@ static void make_profile(synth *s, size_t n, double scale, mdx_profile *p, const
 
 static char svg_path[8][512];
 static int svg_count;
+/* "plot" and "plot_xmllint" run in parallel under ctest -j: each writes
+ * its own files, or one would read the other's while it is written */
+static const char *svg_prefix = "";
 
 static const char *out_path(const char *name)
 {
-    snprintf(svg_path[svg_count], sizeof svg_path[0], "%s/%s", MDC_TEST_BINARY_DIR, name);
+    snprintf(svg_path[svg_count], sizeof svg_path[0], "%s/%s%s", MDC_TEST_BINARY_DIR, svg_prefix, name);
     return svg_path[svg_count++];
 }
 
@@ -201,6 +204,7 @@ static int run_xmllint(const char *tool)
     }
     fclose(probe);
     svg_count = 0;
+    svg_prefix = "xmllint_";
     RUN(profile_plot_has_panels_axes_legend_and_escaped_text);
     RUN(many_branches_become_small_multiples);
     for (int i = 0; i < svg_count; ++i) {
