@@ -127,7 +127,7 @@ if(MDC_INSTALL)
     INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(EXPORT meshdecompTargets NAMESPACE meshdecomp::
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshdecomp)
-  configure_package_config_file(cmake/meshdecompConfig.cmake.in
+  configure_package_config_file(src/meshdecompConfig.cmake.in
     ${PROJECT_BINARY_DIR}/meshdecompConfig.cmake
     INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshdecomp)
   write_basic_package_version_file(${PROJECT_BINARY_DIR}/meshdecompConfigVersion.cmake
@@ -154,7 +154,7 @@ if(MDC_INSTALL)
   else()
     set(MDC_PC_INCLUDEDIR "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
   endif()
-  configure_file(cmake/meshdecomp.pc.in ${PROJECT_BINARY_DIR}/meshdecomp.pc @ONLY)
+  configure_file(src/meshdecomp.pc.in ${PROJECT_BINARY_DIR}/meshdecomp.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/meshdecomp.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endif()
 
