@@ -115,10 +115,16 @@ static inline mdc_mesh *bench_mesh(const char *what, char *label, size_t label_s
         snprintf(label, label_size, "%s %zu", name, m ? mdc_mesh_triangle_count(m) : (size_t)0);
         return m;
     }
-    if (mdc_mesh_read_file(what, MDC_FORMAT_AUTO, NULL, &m, &d) != MDC_OK) return NULL;
     {
-        const char *base = strrchr(what, '/');
-        snprintf(label, label_size, "%s %zu", base ? base + 1 : what, mdc_mesh_triangle_count(m));
+        /* raw:PATH reads the file with cleanup off (the dragon as given:
+         * 151 open parts; cleaned, its duplicated seam vertices weld) */
+        mdc_mesh_params mp;
+        const int raw = strncmp(what, "raw:", 4) == 0;
+        const char *path = raw ? what + 4 : what, *base = strrchr(path, '/');
+        MDC_MESH_PARAMS_INIT(&mp);
+        mp.cleanup = !raw;
+        if (mdc_mesh_read_file(path, MDC_FORMAT_AUTO, &mp, &m, &d) != MDC_OK) return NULL;
+        snprintf(label, label_size, "%s%s %zu", raw ? "raw " : "", base ? base + 1 : path, mdc_mesh_triangle_count(m));
     }
     return m;
 }

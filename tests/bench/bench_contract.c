@@ -4,7 +4,8 @@
  *
  *   bench_contract [RUNS] [INPUT...]
  *
- * INPUT is a mesh file or shape:NAME:FACES; the default list is
+ * INPUT is a mesh file, raw:FILE (read with cleanup off) or
+ * shape:NAME:FACES; the default list is
  * shape:animal:10000, shape:animal:100000, shape:animal:1000000,
  * ../shared/data/meshes/armadillo.obj and /tmp/dragon.obj (make it with
  * gzip -dc ../shared/data/meshes/dragon_vrip.obj.gz > /tmp/dragon.obj);

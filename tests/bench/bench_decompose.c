@@ -4,7 +4,8 @@
  *
  *   bench_decompose [RUNS] [INPUT...]
  *
- * INPUT is a mesh file or shape:NAME:FACES (default shape:animal at 10k,
+ * INPUT is a mesh file, raw:FILE (cleanup off) or shape:NAME:FACES
+ * (default shape:animal at 10k,
  * 100k and 1M faces and /tmp/dragon.obj, see bench_contract). Memory is the
  * peak of what mdc_decompose itself allocates (the mesh, made before, is
  * not counted), in bytes per face. */
