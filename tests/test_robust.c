@@ -1143,6 +1143,12 @@ TEST(nan_and_inf_are_errors)
         ASSERT_TRUE(m == NULL);
     }
     {
+        /* any vertex, used or not (as the header says) */
+        const double v[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, NAN, 0, 0};
+        mdc_mesh *m = NULL;
+        ASSERT_STATUS(mdc_mesh_create(v, MDC_FLOAT64, 4, 0, t, 1, NULL, &m, NULL), MDC_ERROR_NON_FINITE);
+    }
+    {
         /* in files: every reader */
         static const char *const files[] = {
             "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n",
@@ -1159,17 +1165,6 @@ TEST(nan_and_inf_are_errors)
             ASSERT_NE(d.line, MDC_DIAG_NONE);
         }
     }
-}
-
-/* Open question (mesh.c, reported): the header says NON_FINITE is for a
- * vertex "that a triangle uses", but an unused vertex with NaN fails too. */
-TEST(open_nan_in_unused_vertex)
-{
-    const double v[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, NAN, 0, 0};
-    const uint32_t t[3] = {0, 1, 2};
-    mdc_mesh *m = NULL;
-    ASSERT_STATUS(mdc_mesh_create(v, MDC_FLOAT64, 4, 0, t, 1, NULL, &m, NULL), MDC_OK);
-    mdc_mesh_free(m);
 }
 
 /* The same shape scaled and moved: the same labels. */
@@ -1304,7 +1299,6 @@ int main(int argc, char **argv)
     RUN_NAMED(fan_open_100k);
     RUN_NAMED(copies_1e6_no_cleanup);
     RUN_NAMED(open_mesh_create_stride_overflow);
-    RUN_NAMED(open_nan_in_unused_vertex);
     if (rb_named("open_labels_do_not_depend_on_orientation")) RUN(inconsistent_orientation);
     RUN_NAMED(open_labels_do_not_depend_on_scale_vertex_advance);
     return TEST_FINISH();

@@ -10,7 +10,7 @@
 # (corpus/<name>/) and every past finding (regressions/<name>/).
 
 set(MDC_FUZZ_TARGETS
-  read_obj read_off read_ply read_stl read_seg read_auto
+  read_obj read_off read_ply read_stl read_seg read_auto read_all
   mesh_create decompose write metrics render)
 
 if(MDC_BUILD_FUZZERS)
@@ -52,10 +52,18 @@ foreach(_t IN LISTS MDC_FUZZ_TARGETS)
   endif()
   if(MDC_BUILD_TESTS)
     set(_dirs "")
-    foreach(_d corpus regressions)
-      if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${_d}/${_t})
-        list(APPEND _dirs ${CMAKE_CURRENT_SOURCE_DIR}/${_d}/${_t})
-      endif()
+    # read_all reads what every reader target has (its own directories
+    # would only repeat them)
+    set(_of ${_t})
+    if(_t STREQUAL "read_all")
+      set(_of read_obj read_off read_ply read_stl read_auto read_all)
+    endif()
+    foreach(_o IN LISTS _of)
+      foreach(_d corpus regressions)
+        if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${_d}/${_o})
+          list(APPEND _dirs ${CMAKE_CURRENT_SOURCE_DIR}/${_d}/${_o})
+        endif()
+      endforeach()
     endforeach()
     if(MDC_BUILD_FUZZERS)
       # libFuzzer runs every input of the directories once and stops

@@ -5,8 +5,8 @@
  * reader of that format, and what comes back must be what was written:
  *  - positions within the written precision (half a unit in the last
  *    written digit, plus the reader's one ulp beyond 15 digits; at
- *    precision 17 within one ulp), exactly in binary PLY, and as floats in
- *    binary STL;
+ *    precision 17 exactly, as docs/formats.md promises), exactly in binary
+ *    PLY, and as floats in binary STL;
  *  - triangles the same, in label order for OBJ with groups, and three
  *    fresh vertices per facet for STL;
  *  - labels where the format carries them (OBJ groups, PLY "label").
@@ -35,7 +35,7 @@ static int close_enough(double got, double want, int prec)
     if (got == want) return 1;
     if (!isfinite(got)) return 0;
     err = fabs(got - want);
-    if (prec >= 17) return err <= ulp_of(want);
+    if (prec >= 17) return 0; /* docs/formats.md: 17 digits round-trip every double exactly */
     bound = 0.5 * pow(10.0, 1 - prec) * fabs(want);
     return err <= bound * (1.0 + 1e-9) + 2.0 * ulp_of(want);
 }

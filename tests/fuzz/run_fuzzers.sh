@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzes every libFuzzer target of a build made with MDC_BUILD_FUZZERS=ON
 # (docs/robustness.md), JOBS targets at a time, each for SECONDS, starting
-# from its committed seed corpus and dictionary. New inputs go to a work
+# from its committed seed corpus, past findings and dictionary. New inputs go to a work
 # directory, never into the source tree. Prints each target's final
 # libFuzzer statistics (executions, cov, ft) and exits 1 when any target
 # found something (crash, sanitizer report, leak, timeout, out of memory);
@@ -19,7 +19,7 @@ jobs="${3:-2}"
 shift $(( $# < 3 ? $# : 3 ))
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(read_obj read_off read_ply read_stl read_seg read_auto mesh_create decompose write metrics render)
+  targets=(read_obj read_off read_ply read_stl read_seg read_auto read_all mesh_create decompose write metrics render)
 fi
 work="${MDC_FUZZ_WORK:-$(mktemp -d /tmp/mdc-fuzz.XXXXXX)}"
 mkdir -p "$work"
@@ -27,9 +27,19 @@ mkdir -p "$work"
 dict_of() {
   case "$1" in
     read_obj) echo obj ;; read_off) echo off ;; read_ply) echo ply ;;
-    read_stl) echo stl ;; read_seg) echo seg ;; read_auto) echo auto ;;
+    read_stl) echo stl ;; read_seg) echo seg ;; read_auto|read_all) echo auto ;;
     *) echo "" ;;
   esac
+}
+
+# The seed directories (read_all starts from every reader's seeds).
+seeds_of() {
+  local o
+  if [ "$1" = read_all ]; then set -- read_obj read_off read_ply read_stl read_auto; fi
+  for o in "$@"; do
+    [ -d "$here/corpus/$o" ] && printf '%s ' "$here/corpus/$o"
+    [ -d "$here/regressions/$o" ] && printf '%s ' "$here/regressions/$o"
+  done
 }
 
 run_one() {
@@ -45,7 +55,7 @@ run_one() {
   UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}" \
     "$bin" -max_total_time="$secs" -timeout=25 -rss_limit_mb=2560 -max_len=65536 \
       -print_final_stats=1 -artifact_prefix="$work/$t/" "${args[@]}" ${MDC_FUZZ_FLAGS:-} \
-      "$work/$t/new" "$here/corpus/$t" >"$work/$t/log" 2>&1
+      "$work/$t/new" $(seeds_of "$t") >"$work/$t/log" 2>&1
 }
 
 status=0
