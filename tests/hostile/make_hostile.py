@@ -274,6 +274,26 @@ def make_obj():
         obj_v(hub) + obj_f([(0, 1 + k, 1 + (k + 1) % 20000) for k in range(20000)]))
     add("geo_100000_copies_of_one_triangle.obj", "obj", "one triangle repeated 100000 times", DECOMPOSE, 100000,
         "-", "v 0 0 0\nv 1 0 0\nv 0 1 0\n" + "f 1 2 3\n" * 100000)
+    # added with the robustness tests (docs/robustness.md)
+    two = CUBE_V + [(x + 1, y + 1, z + 1) for x, y, z in CUBE_V]
+    add("geo_two_cubes_share_vertex.obj", "obj", "two closed cubes touching at one corner", DECOMPOSE, 24, "-",
+        obj_v(two) + obj_f(CUBE_TRIS + [(a + 8, b + 8, c + 8) for a, b, c in CUBE_TRIS]))
+    nu, nv = 40, 12
+    kv, kt = [], []
+    for i in range(nu):
+        for j in range(nv):
+            u, v = 2 * math.pi * i / nu, 2 * math.pi * j / nv
+            a = 3 + math.cos(u / 2) * math.sin(v) - math.sin(u / 2) * math.sin(2 * v)
+            kv.append((round(a * math.cos(u), 9), round(a * math.sin(u), 9),
+                       round(math.sin(u / 2) * math.sin(v) + math.cos(u / 2) * math.sin(2 * v), 9)))
+    for i in range(nu):
+        for j in range(nv):
+            i2, j2, flip = (i + 1) % nu, (j + 1) % nv, i + 1 == nu
+            a, b = i * nv + j, i * nv + j2
+            c, d = i2 * nv + ((nv - j) % nv if flip else j), i2 * nv + ((nv - j2) % nv if flip else j2)
+            kt += [(a, c, d), (a, d, b)]
+    add("geo_klein_bottle.obj", "obj", "a Klein bottle (figure-eight immersion): closed, non-orientable, "
+        "meeting itself along a circle", DECOMPOSE, len(kt), "-", obj_v(kv) + obj_f(kt))
 
 
 # ---- OFF ------------------------------------------------------------------------
@@ -296,6 +316,8 @@ def make_off():
         cube.replace("4 0 3 2 1", "4 0 3 2 -1", 1))
     add("off_face_count_huge.off", "off", "a face claims 1000000 vertices", REJECT, None, "-",
         cube.replace("4 0 3 2 1", "1000000 0 3 2 1", 1))
+    add("off_face_claims_60000_corners.off", "off", "a face claims 60000 corners (under the limit) and lists 4",
+        REJECT, None, "-", cube.replace("4 0 3 2 1", "60000 0 3 2 1", 1))
     add("off_face_count_zero.off", "off", "a face of 0 vertices", REJECT, None, "assimp/assimp#2864",
         cube.replace("4 0 3 2 1", "0", 1) + "# padding for the byte check\n")
     add("off_face_lists_too_few.off", "off", "a face says 4 and lists 3", REJECT, None, "-",
@@ -339,6 +361,9 @@ def make_ply_ascii():
         good.replace(b"property list uchar int", b"property list char int").replace(b"\n3 0 3 2\n", b"\n-3 0 3 2\n", 1))
     add("plya_list_count_out_of_type.ply", "ply-ascii", "uchar list count 300", REJECT, None, "-",
         good.replace(b"\n3 0 3 2\n", b"\n300 0 3 2\n", 1))
+    add("plya_face_claims_60000_corners.ply", "ply-ascii", "a ushort list count 60000 (under the limit) with 3 indices",
+        REJECT, None, "-", good.replace(b"property list uchar int", b"property list ushort int")
+        .replace(b"\n3 0 3 2\n", b"\n60000 0 3 2\n", 1))
     add("plya_coordinate_nan.ply", "ply-ascii", "coordinate nan", REJECT, None, "-",
         good.replace(b"\n1 1 0\n", b"\n1 nan 0\n", 1))
     add("plya_no_end_header.ply", "ply-ascii", "the header never ends", REJECT, None, "-",
