@@ -425,7 +425,9 @@ size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const d
                     if (fs[q] < fs[best]) best = q;
                 cuts[ncut - 1] = (uint32_t)best;
                 *entered = 1;
-                return ncut;
+                if (!cp->past_necks) return ncut;
+                last_sign = 0;
+                continue;
             }
             if (ncut == 0 || x.cut > cuts[ncut - 1]) {
                 cuts[ncut] = x.cut;
@@ -1176,6 +1178,7 @@ static int extract(sstate *s, uint32_t b, double *scratch_d, uint32_t *cuts, uin
     cp.jump = d->params.critical_jump;
     cp.noise = d->params.noise_threshold;
     cp.min_cut = 0;
+    cp.past_necks = d->br.twin[b] != NONE;
     {
         /* keep the junctions the sweep passed, as (sample, vertex) */
         size_t w = 0;

@@ -38,6 +38,8 @@ typedef struct mdc__crit_params {
     double noise;     /* relative noise floor of F */
     uint32_t min_cut; /* transitions that would cut before this sample are
                          passed over (0: none) */
+    int past_necks;   /* nonzero: a neck does not end the analysis (the last
+                         sweep of a part, which no later branch continues) */
 } mdc__crit_params;
 
 size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const double *f,
