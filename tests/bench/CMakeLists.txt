@@ -19,3 +19,7 @@ foreach(_b contract decompose)
   target_compile_definitions(bench_${_b} PRIVATE MDC_BENCH_SHARED="${MDC_BENCH_SHARED}")
   target_compile_options(bench_${_b} PRIVATE ${MDC_WARNINGS})
 endforeach()
+
+# ---- parameter sensitivity (issue 6's defaults) ----
+mdc_add_bench(params)
+target_compile_definitions(bench_params PRIVATE MDC_BENCH_SHARED="${MDC_BENCH_SHARED}")
