@@ -684,11 +684,19 @@ size_t mdc__format_double(char *out, double v, int prec)
     }
     f = frexp(v, &e2); /* v = f * 2^e2, f in [0.5, 1) */
     k = (int)floor((double)(e2 - 1) * 0.30102999566398120);
-    for (int guard = 0; guard < 6; ++guard) {
-        n = scaled_round(f, e2, prec - 1 - k);
-        if (n >= pow10_u64[prec]) ++k;
-        else if (n < pow10_u64[prec - 1]) --k;
-        else break;
+    for (;;) {
+        for (int guard = 0; guard < 6; ++guard) {
+            n = scaled_round(f, e2, prec - 1 - k);
+            if (n >= pow10_u64[prec]) ++k;
+            else if (n < pow10_u64[prec - 1]) --k;
+            else break;
+        }
+        /* A value near DBL_MAX must not round up past it to a number no
+         * reader can hold (1.7976931348623157e308 is the largest 17-digit
+         * string that reads back finite): add digits until it does not. */
+        if (prec >= 17 || k < 308 || (k == 308 && n * pow10_u64[17 - prec] <= 17976931348623157ULL)) break;
+        ++prec;
+        k = (int)floor((double)(e2 - 1) * 0.30102999566398120);
     }
     for (int i = prec - 1; i >= 0; --i) {
         dig[i] = (char)('0' + n % 10);

@@ -231,7 +231,7 @@ TEST(parse_integers)
 TEST(format_matches_printf_and_round_trips)
 {
     uint64_t s = 3;
-    int mismatches = 0;
+    int mismatches = 0, past_max = 0;
     for (int i = 0; i < 60000; ++i) {
         char mine[40], libc[64];
         uint64_t bits = rng_next(&s);
@@ -244,7 +244,12 @@ TEST(format_matches_printf_and_round_trips)
         n = mdc__format_double(mine, x, prec);
         mine[n] = 0;
         snprintf(libc, sizeof libc, "%.*g", prec, x);
-        if (strcmp(mine, libc) != 0) {
+        if (!isfinite(strtod(libc, NULL))) {
+            /* printf rounds past DBL_MAX: the writer adds digits instead */
+            ASSERT_EQ(parse_str(mine, &back), MDC__NUM_OK);
+            ASSERT_TRUE(isfinite(back) && fabs(back - x) <= fabs(strtod(libc, NULL) - x));
+            ++past_max;
+        } else if (strcmp(mine, libc) != 0) {
             if (mismatches++ < 5) printf("  %.17g at %d: '%s' vs printf '%s'\n", x, prec, mine, libc);
         }
         n = mdc__format_double(mine, x, 17);
@@ -265,6 +270,28 @@ TEST(format_matches_printf_and_round_trips)
         }
     }
     ASSERT_EQ(mismatches, 0);
+    printf("  %d values whose printf rounding passes DBL_MAX\n", past_max);
+    {
+        /* near DBL_MAX: the digits that keep it finite (fuzz_write found
+         * "-2e+308" for -1.7e308 at one digit) */
+        static const struct {
+            double x;
+            int prec;
+            const char *want;
+        } near_max[] = {{-1.7e308, 1, "-1.7e+308"},
+                        {1.75e308, 2, "1.75e+308"},
+                        {DBL_MAX, 1, "1.79769e+308"},
+                        {DBL_MAX, 17, "1.7976931348623157e+308"},
+                        {1.5e308, 1, "1.5e+308"}, {1.4e308, 1, "1e+308"}};
+        for (size_t i = 0; i < sizeof near_max / sizeof near_max[0]; ++i) {
+            char b[40];
+            double back;
+            size_t n = mdc__format_double(b, near_max[i].x, near_max[i].prec);
+            b[n] = 0;
+            ASSERT_STREQ(b, near_max[i].want);
+            ASSERT_EQ(parse_str(b, &back), MDC__NUM_OK);
+        }
+    }
     {
         char b[40];
         size_t n = mdc__format_double(b, -0.0, 9);

@@ -345,8 +345,10 @@ typedef struct mdc_write_params {
     int groups;
     /* Significant digits for text formats (default 9: exact for float32,
      * 17 is exact for float64; 0 or less means 9, more than 17 means 17).
-     * Numbers are written the same in every locale. Binary PLY stores
-     * doubles and is always exact; binary STL stores floats. */
+     * Numbers are written the same in every locale. A number within a
+     * rounding of DBL_MAX gets the digits it needs not to round past it,
+     * so every written file reads back. Binary PLY stores doubles and is
+     * always exact; binary STL stores floats. */
     int precision;
 } mdc_write_params;
 
