@@ -897,9 +897,11 @@ static void turn_towards(double *n, const double *ns_in, double max_turn)
     normalize3(n);
 }
 
+/* The median edge length, or -1 when its histogram cannot be allocated
+ * (an approximation would make the labels depend on memory pressure). */
 static double median_edge_length(const mdc__alloc *al, const mdc_mesh *m, const double *q)
 {
-    /* median by a histogram of log2 lengths refined once: O(E) */
+    /* median by a histogram of log lengths: O(E) */
     size_t ne = m->ne, nb = 4096;
     double lo = DBL_MAX, hi = 0.0, med = 0.0;
     uint32_t *hist;
@@ -913,7 +915,7 @@ static double median_edge_length(const mdc__alloc *al, const mdc_mesh *m, const 
     if (!(hi > 0.0)) return 0.0;
     if (!(lo < hi)) return hi;
     hist = (uint32_t *)mdc__calloc_array(al, nb, sizeof(uint32_t));
-    if (!hist) return 0.5 * (lo + hi);
+    if (!hist) return -1.0;
     {
         double llo = log(lo), span = log(hi) - llo;
         size_t acc = 0;
@@ -1340,6 +1342,7 @@ mdc_status mdc__sweep_all(mdc_decomp *d, const mdc__progress *prog, mdc_diag *di
         tri_normal(d->q, tv, s.tnorm + 3 * t);
     }
     s.median_edge = median_edge_length(al, m, d->q);
+    if (s.median_edge < 0.0) goto done;
     s.step = 0;
     s.plane_id = 1;
 

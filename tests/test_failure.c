@@ -71,15 +71,14 @@ out:
 }
 
 /* Every N: out of memory or success, nothing handed out on failure, no
- * leak. A success must give the same labels (a refused allocation that
- * only gives back room changes nothing); that is checked strictly only
- * when `strict`: the sweep falls back to a coarser median edge length
- * when its histogram cannot be allocated (sweep.c, median_edge_length),
- * an open bug, so the registered test counts those runs instead. */
-static int alloc_loop(const char *what, const mdc_shape *sh, const mdc_decomp_params *dp, int strict)
+ * leak. A success must give the same labels: a refused allocation that
+ * only gives back room changes nothing, and no stage may fall back to an
+ * approximation when memory is short (the sweep's median edge length once
+ * did). */
+static int alloc_loop(const char *what, const mdc_shape *sh, const mdc_decomp_params *dp)
 {
     result want, got;
-    long total = 0, live = 0, oom = 0, same = 0, changed = 0;
+    long total = 0, live = 0, oom = 0, same = 0;
     memset(&want, 0, sizeof want);
     if (run_pipeline(sh, dp, -1, &total, &live, &want) != MDC_OK || live != 0 || !want.labels) {
         printf("  %s: the run without failures failed\n", what);
@@ -102,8 +101,6 @@ static int alloc_loop(const char *what, const mdc_shape *sh, const mdc_decomp_pa
             ++oom;
         } else if (st == MDC_OK && got.nc == want.nc && memcmp(got.labels, want.labels, want.n * 4) == 0) {
             ++same; /* a refused shrink, harmless */
-        } else if (st == MDC_OK && !strict) {
-            ++changed;
         } else {
             printf("  %s: failing allocation %ld of %ld gives %s%s\n", what, n, total,
                    st == BROKEN ? "a result or a diag that disagrees" : mdc_status_name(st),
@@ -114,8 +111,7 @@ static int alloc_loop(const char *what, const mdc_shape *sh, const mdc_decomp_pa
         }
         result_free(&got);
     }
-    printf("  %s: %ld allocations; %ld failures out of memory, %ld harmless, %ld changed the labels\n", what,
-           total, oom, same, changed);
+    printf("  %s: %ld allocations; %ld failures out of memory, %ld harmless\n", what, total, oom, same);
     result_free(&want);
     return oom > 0;
 }
@@ -139,7 +135,7 @@ static mdc_decomp_params params_other(void)
     return p;
 }
 
-static void alloc_shapes(int strict)
+TEST(allocation_failure_every_n)
 {
     static const char *const names[] = {"dumbbell", "jack4"};
     for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i) {
@@ -148,17 +144,13 @@ static void alloc_shapes(int strict)
         char what[64];
         ASSERT_TRUE(sh != NULL);
         snprintf(what, sizeof what, "%s (%zu faces), defaults", names[i], sh->triangle_count);
-        ASSERT_TRUE(alloc_loop(what, sh, &a, strict));
+        ASSERT_TRUE(alloc_loop(what, sh, &a));
         snprintf(what, sizeof what, "%s, fixed steps, area, split", names[i]);
-        ASSERT_TRUE(alloc_loop(what, sh, &b, strict));
+        ASSERT_TRUE(alloc_loop(what, sh, &b));
         mdc_shape_free(sh);
     }
 }
 
-TEST(allocation_failure_every_n) { alloc_shapes(0); }
-
-/* Open bug (sweep.c median_edge_length): fails until fixed. */
-TEST(open_allocation_failure_changes_no_result) { alloc_shapes(1); }
 
 /* The file path: OBJ in memory -> mesh -> decomposition -> OBJ with groups
  * and .seg out -> metrics against the shape's parts, allocation N failing. */
@@ -235,7 +227,6 @@ TEST(allocation_failure_through_files)
     grow obj = {NULL, 0};
     long total = 0, live = 0, oom = 0;
     double want = -1, got;
-    long changed = 0;
     ASSERT_TRUE(sh != NULL);
     ASSERT_STATUS(mdc_mesh_create(sh->positions, MDC_FLOAT64, sh->vertex_count, 0, sh->triangles, sh->triangle_count,
                                   NULL, &m, NULL),
@@ -253,13 +244,13 @@ TEST(allocation_failure_through_files)
             printf("  failing allocation %ld of %ld: %s, %ld blocks left\n", n, total, mdc_status_name(st), live);
         ASSERT_EQ(live, 0);
         ASSERT_TRUE(st == MDC_ERROR_OUT_OF_MEMORY || st == MDC_OK);
-        /* a success with another result: the open bug above */
-        changed += st == MDC_OK && got != want;
+        /* a success must give the same result */
+        if (st == MDC_OK && got != want)
+            printf("  failing allocation %ld of %ld succeeds with Rand index %.17g, not %.17g\n", n, total, got, want);
+        ASSERT_TRUE(st != MDC_OK || got == want);
         oom += st == MDC_ERROR_OUT_OF_MEMORY;
     }
-    printf("  %ld allocations, %ld failures out of memory, %ld changed the result (Rand index against the parts "
-           "%.4f)\n",
-           total, oom, changed, want);
+    printf("  %ld allocations, %ld failures out of memory (Rand index against the parts %.4f)\n", total, oom, want);
     free(obj.p);
     mdc_shape_free(sh);
 }
@@ -358,6 +349,5 @@ int main(int argc, char **argv)
     RUN_DEFAULT(allocation_failure_every_n);
     RUN_DEFAULT(allocation_failure_through_files);
     RUN_DEFAULT(cancel_at_every_progress_call);
-    RUN_NAMED(open_allocation_failure_changes_no_result);
     return TEST_FINISH();
 }
