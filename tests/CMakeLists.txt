@@ -140,7 +140,8 @@ endif()
 # each in their own entry, timed only by its TIMEOUT (the issue asks for
 # 10 s; the timeout leaves room for slow machines and sanitizers).
 mdc_add_test(robust)
-foreach(_case fan_closed_100k copies_1e6_cleanup coincident_vertices sliver_cleanup sliver_no_weld)
+foreach(_case fan_closed_100k fan_open_100k copies_1e6_cleanup copies_1e6_no_cleanup coincident_vertices sliver_cleanup
+              sliver_no_weld)
   add_test(NAME robust_${_case} COMMAND test_robust ${_case})
   set_tests_properties(robust_${_case} PROPERTIES TIMEOUT 120)
 endforeach()

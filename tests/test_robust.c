@@ -8,9 +8,10 @@
  *    is the only measure of time (nothing here asserts on time);
  *  - geometry and topology trouble: every case of the issue either
  *    decomposes sensibly (robust_common.h) or fails with the precise
- *    error; and labels do not depend on the mesh's scale or position.
- * Run with test names to run only those; RUN_NAMED tests (slow cases, and
- * reproducers of open bugs in code owned elsewhere) run only when named. */
+ *    error; and labels do not depend on the mesh's scale, position or
+ *    winding.
+ * Run with test names to run only those; RUN_NAMED tests (the slow
+ * pathological meshes) run only when named, each from its ctest entry. */
 #include "robust_common.h"
 
 #include <limits.h>
@@ -295,9 +296,9 @@ TEST(png_stride_overflow_is_refused)
     ASSERT_STATUS(mdc_png_write(px, 1, 2, 8, 4, NULL, sink_null, NULL, &d), MDC_OK);
 }
 
-/* Open bug (mesh.c, reported): a stride whose (vertex_count - 1) * stride
- * overflows is not refused, and point 1 is read at a wild address. */
-TEST(open_mesh_create_stride_overflow)
+/* A stride whose (vertex_count - 1) * stride overflows is refused before
+ * any point is read (it once read point 1 at a wild address). */
+TEST(mesh_create_stride_overflow_is_refused)
 {
     const double v[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
     const uint32_t t[3] = {0, 1, 2};
@@ -1001,9 +1002,8 @@ TEST(inconsistent_orientation)
     for (size_t f = 0; f < s.nf; ++f) same += mdc_decomp_face_labels(d)[f] == want[f];
     printf("  %zu of %zu faces labelled as in the consistent mesh (%zu vs %zu components)\n", same, s.nf,
            mdc_decomp_component_count(d), nc);
-    /* the same labels would be better: the sweep reads the winding (open
-     * test open_labels_do_not_depend_on_orientation) */
-    if (rb_named("open_labels_do_not_depend_on_orientation")) ASSERT_EQ(same, s.nf);
+    /* the sweep orients its loops by their walk, not by the winding */
+    ASSERT_EQ(same, s.nf);
     mdc_decomp_free(d);
     mdc_mesh_free(m);
     free(want);
@@ -1250,9 +1250,9 @@ TEST(labels_do_not_depend_on_scale_with_fixed_steps)
     }
 }
 
-/* The issue's promise for the default settings; fails until the vertex
- * advance stops putting the plane exactly through a vertex. */
-TEST(open_labels_do_not_depend_on_scale_vertex_advance)
+/* The issue's promise for the default settings: the vertex advance keeps
+ * the plane a scale-relative margin off the vertex it steps to. */
+TEST(labels_do_not_depend_on_scale_vertex_advance)
 {
     for (size_t i = 0; i < sizeof scale_shapes / sizeof scale_shapes[0]; ++i) {
         mdc_shape *sh = rb_shape(scale_shapes[i], 2000);
@@ -1285,21 +1285,15 @@ int main(int argc, char **argv)
     RUN_DEFAULT(nan_and_inf_are_errors);
     RUN_DEFAULT(labels_do_not_depend_on_power_of_two_scale);
     RUN_DEFAULT(labels_do_not_depend_on_scale_with_fixed_steps);
+    RUN_DEFAULT(labels_do_not_depend_on_scale_vertex_advance);
+    RUN_DEFAULT(mesh_create_stride_overflow_is_refused);
     /* the pathological meshes: each has its own ctest entry */
     RUN_NAMED(fan_closed_100k);
     RUN_NAMED(copies_1e6_cleanup);
     RUN_NAMED(coincident_vertices);
     RUN_NAMED(sliver_cleanup);
     RUN_NAMED(sliver_no_weld);
-    /* open bugs: fail (or take minutes) until fixed, so not in ctest. The
-     * sweep is quadratic on the open fan (every step classifies the whole
-     * front, and the rim gives a step per vertex) and on the copies
-     * without cleanup (reach_neighbours and the components' flood visit
-     * every triangle of an edge for each of its triangles). */
     RUN_NAMED(fan_open_100k);
     RUN_NAMED(copies_1e6_no_cleanup);
-    RUN_NAMED(open_mesh_create_stride_overflow);
-    if (rb_named("open_labels_do_not_depend_on_orientation")) RUN(inconsistent_orientation);
-    RUN_NAMED(open_labels_do_not_depend_on_scale_vertex_advance);
     return TEST_FINISH();
 }
