@@ -24,6 +24,7 @@
 
 #define NONE UINT32_MAX
 #define MAX_STEPS_PER_LENGTH 2048.0
+#define FRONT_WORK 32.0
 #ifndef VERTEX_MARGIN
 #define VERTEX_MARGIN 1e-3
 #endif
@@ -981,7 +982,7 @@ static int sweep_branch(sstate *s, uint32_t b)
     const mdc__branches *br = &d->br;
     const mdc_decomp_params *pp = &d->params;
     uint32_t leaf = br->leaf[b], seedt = NONE;
-    double n[3], p[3], seed_d = DBL_MAX, t = 0.0, budget, t_stop = -1.0, area_stop = 0.0;
+    double n[3], p[3], seed_d = DBL_MAX, t = 0.0, budget, t_stop = -1.0, area_stop = 0.0, part_area;
     const double *lp = sk->npos + 3 * (size_t)leaf, *ep = sk->npos + 3 * (size_t)br->end[b];
     size_t max_steps = 4 * (size_t)m->nf + 1000, nsteps = 0;
     uint32_t sample = 0;
@@ -1022,6 +1023,7 @@ static int sweep_branch(sstate *s, uint32_t b)
         }
     }
     if (seedt == NONE) return 1;
+    part_area = s->part_area[m->face_part[seedt]] + 1e-300;
     /* junctions on the path where an earlier branch cut a limb off */
     s->nfork = 0;
     for (uint32_t i = br->vert_off[b] + 1; i + 1 < br->vert_off[b + 1]; ++i) {
@@ -1070,6 +1072,19 @@ static int sweep_branch(sstate *s, uint32_t b)
              * hair above the plane at every step, and every step looks at
              * the whole front */
             if (br->length[b] / MAX_STEPS_PER_LENGTH > floor_step) floor_step = br->length[b] / MAX_STEPS_PER_LENGTH;
+            /* and a step no shorter than the branch length times the
+             * front's share of the part's area over FRONT_WORK: the work
+             * of a branch, steps times front, stays within FRONT_WORK
+             * times the part's triangles. A tube's front is a ring of a
+             * few edges' width and never reaches this floor (it would
+             * need FRONT_WORK below about 6); a fan, whose every triangle
+             * touches its centre and so stays in the front, does. */
+            {
+                double fa = 0.0, fl;
+                for (size_t i = 0; i < s->front.n; ++i) fa += s->area[s->front.v[i]];
+                fl = br->length[b] * fa / (FRONT_WORK * part_area);
+                if (fl > floor_step) floor_step = fl;
+            }
             for (size_t i = 0; i < s->front.n; ++i) {
                 double dv[3];
                 classify(s, s->front.v[i], p, n, dv);
