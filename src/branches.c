@@ -43,18 +43,6 @@ typedef struct bstate {
     mdc__heap heap;
 } bstate;
 
-static uint32_t cfind(uint32_t *p, uint32_t x)
-{
-    uint32_t r = x;
-    while (p[r] != r) r = p[r];
-    while (p[x] != r) {
-        uint32_t n = p[x];
-        p[x] = r;
-        x = n;
-    }
-    return r;
-}
-
 static uint32_t end_vertex(const bstate *b, uint32_t x) { return b->s->ev[x]; }
 
 static void unlink_end(bstate *b, uint32_t x)
@@ -260,7 +248,7 @@ mdc_status mdc__branches_build(const mdc__alloc *al, const mdc__skel *s, const u
         /* the junction lost a chain: join the two left, or make a leaf */
         if (b.deg[cur] == 2) {
             uint32_t x1 = b.head[cur], x2 = b.next[x1];
-            uint32_t c1 = cfind(b.cparent, b.echain[x1 >> 1]), c2 = cfind(b.cparent, b.echain[x2 >> 1]);
+            uint32_t c1 = mdc__uf_find(b.cparent, b.echain[x1 >> 1]), c2 = mdc__uf_find(b.cparent, b.echain[x2 >> 1]);
             uint32_t n = (uint32_t)b.nch++;
             chain *a1 = &b.ch[c1], *a2 = &b.ch[c2], *nc = &b.ch[n];
             int k1 = a1->end[0] == cur ? 1 : 0, k2 = a2->end[0] == cur ? 1 : 0;
@@ -277,7 +265,7 @@ mdc_status mdc__branches_build(const mdc__alloc *al, const mdc__skel *s, const u
             mdc__heap_remove(&b.heap, c2);
             if (is_leaf_chain(&b, n)) mdc__heap_push(&b.heap, chain_key(&b, n));
         } else if (b.deg[cur] == 1) {
-            uint32_t c1 = cfind(b.cparent, b.echain[b.head[cur] >> 1]);
+            uint32_t c1 = mdc__uf_find(b.cparent, b.echain[b.head[cur] >> 1]);
             if (!mdc__heap_contains(&b.heap, c1)) mdc__heap_push(&b.heap, chain_key(&b, c1));
         }
     }

@@ -32,18 +32,6 @@ typedef struct cstate {
     uint32_t *part;     /* per component */
 } cstate;
 
-static uint32_t find(uint32_t *p, uint32_t x)
-{
-    uint32_t r = x;
-    while (p[r] != r) r = p[r];
-    while (p[x] != r) {
-        uint32_t n = p[x];
-        p[x] = r;
-        x = n;
-    }
-    return r;
-}
-
 static double tri_area(const double *pos, const uint32_t *tv)
 {
     const double *a = pos + 3 * (size_t)tv[0], *b = pos + 3 * (size_t)tv[1], *c = pos + 3 * (size_t)tv[2];
@@ -108,7 +96,7 @@ static int merge_small(cstate *cs, mdc_decomp *d, double rel)
                 estamp[e] = c;
                 for (uint32_t i = m->edge_face_off[e]; i < m->edge_face_off[e + 1]; ++i) {
                     uint32_t g = m->edge_face[i], o;
-                    o = find(cs->parent, d->tri_comp[g]);
+                    o = mdc__uf_find(cs->parent, d->tri_comp[g]);
                     if (o == c) continue;
                     if (l < 0) l = edge_len(d->q, m, e);
                     if (acc[o] == 0.0) touched[ntouched++] = o;
@@ -260,7 +248,7 @@ mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_
         if (nf) memcpy(made, d->tri_comp, nf * sizeof(uint32_t));
     }
     for (size_t t = 0; t < nf; ++t) {
-        uint32_t r = find(cs.parent, d->tri_comp[t]);
+        uint32_t r = mdc__uf_find(cs.parent, d->tri_comp[t]);
         if (newid[r] == NONE) newid[r] = (uint32_t)nfinal++;
         d->tri_comp[t] = r;
     }
@@ -277,7 +265,7 @@ mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_
     wsum = (double *)mdc__calloc_array(al, nfinal + extra, sizeof(double));
     if (!comp || !d->labels || !d->comp_off || !d->comp_faces || !fill || !wsum) goto done;
     for (size_t c = 0; c < cs.nc; ++c) {
-        uint32_t r = find(cs.parent, (uint32_t)c), id = newid[r];
+        uint32_t r = mdc__uf_find(cs.parent, (uint32_t)c), id = newid[r];
         if (r != c || id == NONE) continue;
         comp[id].branch = d->comp[c].branch;
         comp[id].t_begin = d->comp[c].t_begin;

@@ -116,4 +116,18 @@ static inline uint64_t mdc__hash64(uint64_t x)
     return x;
 }
 
+/* Union-find: the root of x in the forest `parent` (a root is its own
+ * parent), compressing the path it walked. Iterative, for any depth. */
+static inline uint32_t mdc__uf_find(uint32_t *parent, uint32_t x)
+{
+    uint32_t r = x;
+    while (parent[r] != r) r = parent[r];
+    while (parent[x] != r) {
+        uint32_t n = parent[x];
+        parent[x] = r;
+        x = n;
+    }
+    return r;
+}
+
 #endif /* MDC_INTERNAL_H */

@@ -267,22 +267,10 @@ static void sort3(const uint32_t *t, uint32_t *o)
     o[0] = a; o[1] = b; o[2] = c;
 }
 
-static uint32_t uf_find(uint32_t *parent, uint32_t x)
-{
-    uint32_t r = x;
-    while (parent[r] != r) r = parent[r];
-    while (parent[x] != r) {
-        uint32_t n = parent[x];
-        parent[x] = r;
-        x = n;
-    }
-    return r;
-}
-
 static void uf_union(uint32_t *parent, uint32_t a, uint32_t b)
 {
-    a = uf_find(parent, a);
-    b = uf_find(parent, b);
+    a = mdc__uf_find(parent, a);
+    b = mdc__uf_find(parent, b);
     if (a == b) return;
     if (a < b) parent[b] = a;
     else parent[a] = b;
@@ -609,7 +597,7 @@ static mdc_status build_adjacency(mdc_mesh *m, mdc_diag *diag)
     {
         size_t np = 0;
         for (size_t f = 0; f < nf; ++f) {
-            uint32_t r = uf_find(vpar, m->tri[3 * f]);
+            uint32_t r = mdc__uf_find(vpar, m->tri[3 * f]);
             if (pnum[r] == 0) pnum[r] = (uint32_t)++np;
             m->face_part[f] = pnum[r] - 1;
         }

@@ -40,18 +40,6 @@ static int order_cmp(const void *pa, const void *pb)
     return a->id < b->id ? -1 : (a->id > b->id ? 1 : 0);
 }
 
-static uint32_t find(uint32_t *p, uint32_t x)
-{
-    uint32_t r = x;
-    while (p[r] != r) r = p[r];
-    while (p[x] != r) {
-        uint32_t n = p[x];
-        p[x] = r;
-        x = n;
-    }
-    return r;
-}
-
 
 /* Tree structure for the cycle re-opening: each node's parent, the edge to
  * it and the depth, per tree rooted at its lowest node. Iterative BFS. */
@@ -244,7 +232,7 @@ mdc_status mdc__skeletal_tree(const mdc__alloc *al, const mdc__skel *s, uint8_t 
     for (size_t v = 0; v < s->nn; ++v) parent[v] = (uint32_t)v;
     for (size_t i = 0; i < s->ne; ++i) {
         uint32_t e = items[i].id;
-        uint32_t ra = find(parent, s->ev[2 * (size_t)e]), rb = find(parent, s->ev[2 * (size_t)e + 1]);
+        uint32_t ra = mdc__uf_find(parent, s->ev[2 * (size_t)e]), rb = mdc__uf_find(parent, s->ev[2 * (size_t)e + 1]);
         if (ra == rb) continue;
         parent[ra > rb ? ra : rb] = ra < rb ? ra : rb;
         in_tree[e] = 1;
