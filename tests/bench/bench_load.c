@@ -12,6 +12,7 @@
  *
  * Prepare the dragon with
  *   gzip -dc ../shared/data/meshes/dragon_vrip.obj.gz > /tmp/dragon.obj */
+#include "bench_common.h"
 #include "io.h"
 
 #include <stdio.h>
@@ -21,79 +22,14 @@
 
 #define MAX_RUNS 64
 
-/* ---- a counting allocator ---------------------------------------------------- */
-
-typedef struct counter {
-    size_t bytes, peak;
-} counter;
-
-typedef struct block {
-    size_t size;
-    size_t pad; /* keeps the payload 16-byte aligned */
-} block;
-
-static void *c_malloc(void *user, size_t n)
-{
-    counter *c = (counter *)user;
-    block *b = (block *)malloc(sizeof *b + n);
-    if (!b) return NULL;
-    b->size = n;
-    c->bytes += n;
-    if (c->bytes > c->peak) c->peak = c->bytes;
-    return b + 1;
-}
-
-static void *c_realloc(void *user, void *p, size_t n)
-{
-    counter *c = (counter *)user;
-    block *b, *nb;
-    size_t old;
-    if (!p) return c_malloc(user, n);
-    b = (block *)p - 1;
-    old = b->size;
-    nb = (block *)realloc(b, sizeof *nb + n);
-    if (!nb) return NULL;
-    nb->size = n;
-    c->bytes = c->bytes - old + n;
-    if (c->bytes > c->peak) c->peak = c->bytes;
-    return nb + 1;
-}
-
-static void c_free(void *user, void *p)
-{
-    counter *c = (counter *)user;
-    block *b;
-    if (!p) return;
-    b = (block *)p - 1;
-    c->bytes -= b->size;
-    free(b);
-}
-
-static mdc_allocator counting(counter *c)
-{
-    mdc_allocator a;
-    memset(c, 0, sizeof *c);
-    a.malloc_fn = c_malloc;
-    a.realloc_fn = c_realloc;
-    a.free_fn = c_free;
-    a.user = c;
-    return a;
-}
-
 /* ---- helpers ----------------------------------------------------------------- */
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
+/* The median of n values, leaving them in run order for print_runs. */
 static double median(const double *v, int n)
 {
     double s[MAX_RUNS];
     memcpy(s, v, (size_t)n * sizeof *s);
-    qsort(s, (size_t)n, sizeof *s, cmp_double);
-    return n % 2 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
+    return bench_median(s, n);
 }
 
 static double cpu_now(void) { return (double)clock() / CLOCKS_PER_SEC; }
@@ -193,8 +129,8 @@ int main(int argc, char **argv)
     mb = (double)size / 1e6;
 
     for (int r = 0; r < runs; ++r) {
-        counter c;
-        mdc_allocator a = counting(&c);
+        bench_counter c;
+        mdc_allocator a = bench_allocator(&c);
         mdc_mesh *m = NULL;
         mdc_diag d;
         double t0, t1, c0, c1;
@@ -219,8 +155,8 @@ int main(int argc, char **argv)
         mdc_mesh_free(m);
     }
     for (int r = 0; r < runs; ++r) {
-        counter c;
-        mdc_allocator a = counting(&c);
+        bench_counter c;
+        mdc_allocator a = bench_allocator(&c);
         mdc__alloc al;
         mdc__soup s;
         mdc_mesh *m = NULL;
