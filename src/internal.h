@@ -105,6 +105,13 @@ double mdc__now(void);
  * when the area itself lies beyond the double range). */
 double mdc__tri_area(const double *a, const double *b, const double *c);
 
+/* A hint to fetch the cache line at p; no effect on results. */
+#if defined(__GNUC__)
+#define MDC__PREFETCH(p) __builtin_prefetch(p)
+#else
+#define MDC__PREFETCH(p) ((void)(p))
+#endif
+
 /* Deterministic 64-bit mixing hash. */
 static inline uint64_t mdc__hash64(uint64_t x)
 {

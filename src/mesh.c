@@ -97,6 +97,10 @@ static int idtable_init(const mdc__alloc *al, idtable *t, size_t expected)
 
 /* ---- welding ------------------------------------------------------------- */
 
+/* How far ahead the weld and the duplicate pass fetch their table slots. */
+#define WELD_AHEAD 8
+#define DUP_AHEAD 8
+
 typedef struct cellkey {
     int64_t c[3];
 } cellkey;
@@ -182,6 +186,15 @@ static int weld(const mdc__alloc *al, const double *q, size_t nv, const unsigned
             uint32_t best = NONE;
             rep[i] = (uint32_t)i;
             next[i] = NONE;
+            if (i + WELD_AHEAD < nv) {
+                /* the table is far larger than the caches: ask for the
+                 * slot of a vertex further on now, so that its probe
+                 * finds it there */
+                const double *pa = q + 3 * (i + WELD_AHEAD);
+                cellkey ka;
+                for (int k = 0; k < 3; ++k) ka.c[k] = (int64_t)floor((pa[k] + 2.0) * inv);
+                MDC__PREFETCH(&slot[(size_t)cell_hash(&ka) & t.mask]);
+            }
             if (!used[i]) continue;
             for (int k = 0; k < 3; ++k) {
                 double x = (p[k] + 2.0) * inv, f = floor(x), frac = x - f;
@@ -257,6 +270,12 @@ static int weld(const mdc__alloc *al, const double *q, size_t nv, const unsigned
 }
 
 /* ---- the build ----------------------------------------------------------- */
+
+/* The hash of a triangle's sorted vertices, the key of the duplicate table. */
+static uint64_t tri_key_hash(const uint32_t *s3)
+{
+    return mdc__hash64(mdc__hash64(((uint64_t)s3[0] << 32) | s3[1]) ^ s3[2]);
+}
 
 static void sort3(const uint32_t *t, uint32_t *o)
 {
@@ -773,6 +792,14 @@ mdc_status mdc__mesh_build(const mdc__alloc *al, const mdc_mesh_params *params,
         }
         for (size_t f = 0; f < nf; ++f) {
             uint32_t t3[3], s3[3];
+            if (f + DUP_AHEAD < nf) {
+                /* the slot of a face further on, as in weld() (the faces
+                 * ahead are not rewritten yet) */
+                uint32_t a3[3], as[3];
+                for (int k = 0; k < 3; ++k) a3[k] = rep[tri[3 * (f + DUP_AHEAD) + k]];
+                sort3(a3, as);
+                MDC__PREFETCH(&dslot[(size_t)tri_key_hash(as) & dmask]);
+            }
             for (int k = 0; k < 3; ++k) t3[k] = rep[tri[3 * f + k]];
             m->input_face_map[f] = NONE;
             if (t3[0] == t3[1] || t3[1] == t3[2] || t3[0] == t3[2]) {
@@ -798,7 +825,7 @@ mdc_status mdc__mesh_build(const mdc__alloc *al, const mdc_mesh_params *params,
             }
             sort3(t3, s3);
             {
-                uint64_t hk = mdc__hash64(mdc__hash64(((uint64_t)s3[0] << 32) | s3[1]) ^ s3[2]);
+                uint64_t hk = tri_key_hash(s3);
                 size_t h = (size_t)hk & dmask;
                 int dup = 0;
                 for (;;) {
