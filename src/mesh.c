@@ -186,10 +186,11 @@ static int weld(const mdc__alloc *al, const double *q, size_t nv, const unsigned
             uint32_t best = NONE;
             rep[i] = (uint32_t)i;
             next[i] = NONE;
-            if (i + WELD_AHEAD < nv) {
+            if (i + WELD_AHEAD < nv && used[i + WELD_AHEAD]) {
                 /* the table is far larger than the caches: ask for the
                  * slot of a vertex further on now, so that its probe
-                 * finds it there */
+                 * finds it there (only a used vertex: the others may lie
+                 * anywhere, and their cells beyond the integers) */
                 const double *pa = q + 3 * (i + WELD_AHEAD);
                 cellkey ka;
                 for (int k = 0; k < 3; ++k) ka.c[k] = (int64_t)floor((pa[k] + 2.0) * inv);

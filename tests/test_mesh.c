@@ -160,6 +160,33 @@ TEST(weld_tolerance_is_relative)
     mdc_mesh_free(m);
 }
 
+/* Unused vertices take no part in the weld and may lie anywhere finite:
+ * their cells lie beyond the integers (fuzz_mesh_create found the weld
+ * computing them, undefined behaviour that UBSan reports). Several of
+ * them, interleaved with the used ones, at 1e300 of a unit triangle. */
+TEST(weld_ignores_far_unused_vertices)
+{
+    double v[3 * 40];
+    uint32_t t[3 * 4];
+    mdc_status st;
+    mdc_mesh *m;
+    for (int i = 0; i < 40; ++i) {
+        const int used = i % 10 == 0;
+        v[3 * i] = used ? (double)(i / 10) : (i % 2 ? 1e300 : -1e300);
+        v[3 * i + 1] = used ? (double)((i / 10) % 2) : 7e299;
+        v[3 * i + 2] = used ? (double)(i / 20) : -3e300;
+    }
+    for (int k = 0; k < 4; ++k) {
+        t[3 * k] = (uint32_t)(10 * k);
+        t[3 * k + 1] = (uint32_t)(10 * ((k + 1) % 4));
+        t[3 * k + 2] = (uint32_t)(10 * ((k + 2) % 4));
+    }
+    m = make(v, 40, t, 4, 1, &st);
+    ASSERT_STATUS(st, MDC_OK);
+    ASSERT_EQ(mdc_mesh_triangle_count(m), 4);
+    mdc_mesh_free(m);
+}
+
 TEST(nonmanifold_and_pinched)
 {
     /* three triangles on one edge (0,1); and a bowtie at vertex 5 */
@@ -358,6 +385,7 @@ int main(void)
     RUN(inconsistent_orientation_is_reported);
     RUN(float_input_with_stride);
     RUN(all_coincident_vertices);
+    RUN(weld_ignores_far_unused_vertices);
     RUN(adjacency_with_repeated_vertices);
     RUN(allocation_failure_loop);
     return TEST_FINISH();

@@ -35,7 +35,7 @@ dict_of() {
 # The seed directories (read_all starts from every reader's seeds).
 seeds_of() {
   local o
-  if [ "$1" = read_all ]; then set -- read_obj read_off read_ply read_stl read_auto; fi
+  if [ "$1" = read_all ]; then set -- read_obj read_off read_ply read_stl read_auto read_all; fi
   for o in "$@"; do
     [ -d "$here/corpus/$o" ] && printf '%s ' "$here/corpus/$o"
     [ -d "$here/regressions/$o" ] && printf '%s ' "$here/regressions/$o"
