@@ -7,6 +7,7 @@
  * edges, shown in two styles as in its figures).
  */
 #include "picture.h"
+#include "errmsg.h"
 
 #include <errno.h>
 #include <math.h>
@@ -14,22 +15,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-#if defined(__GNUC__)
-#define MDX_PRINTF_(f, a) __attribute__((format(printf, f, a)))
-#else
-#define MDX_PRINTF_(f, a)
-#endif
-
-static void set_err(char *err, size_t n, const char *fmt, ...) MDX_PRINTF_(3, 4);
-static void set_err(char *err, size_t n, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || n == 0) return;
-    va_start(ap, fmt);
-    vsnprintf(err, n, fmt, ap);
-    va_end(ap);
-}
 
 void mdx_render_options_init(mdx_render_options *o)
 {
@@ -64,7 +49,7 @@ int mdx_render_mesh_png(const char *path, const mdc_mesh *mesh, const uint32_t *
     else
         mdx_render_options_init(&o);
     if (!path || !mesh) {
-        set_err(err, err_size, "no path or no mesh");
+        mdx_set_err(err, err_size, "no path or no mesh");
         return 1;
     }
     MDC_RENDER_PARAMS_INIT(&p);
@@ -89,13 +74,13 @@ int mdx_render_mesh_png(const char *path, const mdc_mesh *mesh, const uint32_t *
             const uint32_t *map = mdc_mesh_face_map(mesh);
             tri_labels = (uint32_t *)malloc((nf ? nf : 1) * sizeof *tri_labels);
             if (!tri_labels) {
-                set_err(err, err_size, "out of memory");
+                mdx_set_err(err, err_size, "out of memory");
                 return 1;
             }
             for (size_t t = 0; t < nf; ++t) tri_labels[t] = labels[map[t]];
             p.face_labels = tri_labels;
         } else {
-            set_err(err, err_size, "%zu labels for a mesh of %zu triangles (%zu input faces)",
+            mdx_set_err(err, err_size, "%zu labels for a mesh of %zu triangles (%zu input faces)",
                     label_count, nf, mdc_mesh_input_face_count(mesh));
             return 1;
         }
@@ -122,13 +107,13 @@ int mdx_render_mesh_png(const char *path, const mdc_mesh *mesh, const uint32_t *
                     mdc_mesh_triangles(mesh), nf, &p, &img, &diag);
     free(tri_labels);
     if (st != MDC_OK) {
-        set_err(err, err_size, "render: %s", diag.message);
+        mdx_set_err(err, err_size, "render: %s", diag.message);
         return 1;
     }
     st = mdc_image_write_png(&img, path, NULL, &diag);
     mdc_image_free(&img);
     if (st != MDC_OK) {
-        set_err(err, err_size, "%s: %s", path, diag.message);
+        mdx_set_err(err, err_size, "%s: %s", path, diag.message);
         return 1;
     }
     return 0;

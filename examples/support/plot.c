@@ -8,6 +8,7 @@
  * 1.1", 2011.
  */
 #include "plot.h"
+#include "errmsg.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -21,22 +22,6 @@
 #define PAD_R 50.0 /* room for the H tick labels and axis label */
 #define PAD_T 26.0 /* panel title */
 #define PAD_B 36.0 /* t tick labels and axis label */
-
-#if defined(__GNUC__)
-#define MDX_PRINTF_(f, a) __attribute__((format(printf, f, a)))
-#else
-#define MDX_PRINTF_(f, a)
-#endif
-
-static void set_err(char *err, size_t n, const char *fmt, ...) MDX_PRINTF_(3, 4);
-static void set_err(char *err, size_t n, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || n == 0) return;
-    va_start(ap, fmt);
-    vsnprintf(err, n, fmt, ap);
-    va_end(ap);
-}
 
 void mdx_plot_options_init(mdx_plot_options *o)
 {
@@ -427,12 +412,12 @@ int mdx_plot_profiles_svg(const char *path, const mdx_profile *profiles, size_t 
     if (o.panel_width < 160) o.panel_width = 160;
     if (o.panel_height < 120) o.panel_height = 120;
     if (!path || (count && !profiles)) {
-        set_err(err, err_size, "no path or no profiles");
+        mdx_set_err(err, err_size, "no path or no profiles");
         return 1;
     }
     for (size_t i = 0; i < count; ++i) {
         if (profiles[i].count && (!profiles[i].t || !profiles[i].f)) {
-            set_err(err, err_size, "profile %zu has no t or F array", i);
+            mdx_set_err(err, err_size, "profile %zu has no t or F array", i);
             return 1;
         }
         any_smooth |= profiles[i].f_smooth != NULL;
@@ -450,7 +435,7 @@ int mdx_plot_profiles_svg(const char *path, const mdx_profile *profiles, size_t 
 
     f = fopen(path, "wb");
     if (!f) {
-        set_err(err, err_size, "cannot create %s", path);
+        mdx_set_err(err, err_size, "cannot create %s", path);
         return 1;
     }
     fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n", f);
@@ -518,7 +503,7 @@ int mdx_plot_profiles_svg(const char *path, const mdx_profile *profiles, size_t 
     }
     fputs("</svg>\n", f);
     if (ferror(f) | fclose(f)) {
-        set_err(err, err_size, "cannot write %s", path);
+        mdx_set_err(err, err_size, "cannot write %s", path);
         remove(path);
         return 1;
     }
@@ -587,6 +572,6 @@ int mdx_profiles_from_decomp(const mdc_decomp *decomp, mdx_profile **out, size_t
     *count = k;
     return 0;
 oom:
-    set_err(err, err_size, "out of memory");
+    mdx_set_err(err, err_size, "out of memory");
     return 1;
 }
