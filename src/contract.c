@@ -841,6 +841,29 @@ static int cut_atl(const mdc__alloc *al, const mdc_mesh *m, const double *q, con
     return 1;
 }
 
+/* Breadth-first from the queued vertices: each triangle without an ATL
+ * joins that of the vertex it is reached from, and its unlabelled
+ * vertices take the label and join the queue (each vertex once). */
+static void spread(const mdc_mesh *m, mdc__skel *r, uint32_t *vlab, uint32_t *queue, size_t *head,
+                   size_t *tail)
+{
+    while (*head < *tail) {
+        uint32_t v = queue[(*head)++];
+        for (uint32_t i = m->vert_face_off[v]; i < m->vert_face_off[v + 1]; ++i) {
+            uint32_t g = m->vert_face[i];
+            if (r->tri_edge[g] != NONE) continue;
+            r->tri_edge[g] = vlab[v];
+            for (int k = 0; k < 3; ++k) {
+                uint32_t u = m->tri[3 * (size_t)g + k];
+                if (vlab[u] == NONE) {
+                    vlab[u] = vlab[v];
+                    queue[(*tail)++] = u;
+                }
+            }
+        }
+    }
+}
+
 /* Triangles with a repeated vertex (kept only when the mesh was not
  * cleaned) took no part in contraction. Each joins the ATL of a triangle it
  * shares a vertex with, reached breadth-first from the triangles that have
@@ -880,37 +903,9 @@ static int adopt_degenerate(const mdc__alloc *al, const mdc_mesh *m, const doubl
             vlab[tv[0]] = (uint32_t)(r->ne + extra);
             queue[tail++] = tv[0];
             ++extra;
-            while (head < tail) {
-                uint32_t v = queue[head++];
-                for (uint32_t i = m->vert_face_off[v]; i < m->vert_face_off[v + 1]; ++i) {
-                    uint32_t g = m->vert_face[i];
-                    if (r->tri_edge[g] != NONE) continue;
-                    r->tri_edge[g] = vlab[v];
-                    for (int k = 0; k < 3; ++k) {
-                        uint32_t u = m->tri[3 * (size_t)g + k];
-                        if (vlab[u] == NONE) {
-                            vlab[u] = vlab[v];
-                            queue[tail++] = u;
-                        }
-                    }
-                }
-            }
+            spread(m, r, vlab, queue, &head, &tail);
         }
-        while (head < tail) {
-            uint32_t v = queue[head++];
-            for (uint32_t i = m->vert_face_off[v]; i < m->vert_face_off[v + 1]; ++i) {
-                uint32_t g = m->vert_face[i];
-                if (r->tri_edge[g] != NONE) continue;
-                r->tri_edge[g] = vlab[v];
-                for (int k = 0; k < 3; ++k) {
-                    uint32_t u = m->tri[3 * (size_t)g + k];
-                    if (vlab[u] == NONE) {
-                        vlab[u] = vlab[v];
-                        queue[tail++] = u;
-                    }
-                }
-            }
-        }
+        spread(m, r, vlab, queue, &head, &tail);
     }
     if (extra > 0) {
         /* room for the new edges between the skeletal and the virtual ones,
