@@ -389,6 +389,22 @@ static inline int fz_mesh_from_shape(const mdc_shape *sh, fz_mesh *m)
     return 1;
 }
 
+/* A soup made from the bytes (finite coordinates, indices in range), and
+ * `view` pointing at its arrays: the caller frees the soup, never the
+ * view. */
+static inline fz_soup *fz_soup_view(fz_bytes *b, fz_mesh *view)
+{
+    fz_soup *s = (fz_soup *)malloc(sizeof *s);
+    FZ_CHECK(s != NULL);
+    fz_soup_from_bytes(b, s, 0);
+    memset(view, 0, sizeof *view);
+    view->pos = s->pos;
+    view->tri = s->tri;
+    view->nv = s->nv;
+    view->nf = s->nf;
+    return s;
+}
+
 /* Changes a shape as scanners and exporters do: up to 16 edits, each
  * dropping, repeating, flipping or pinching triangles, moving or merging
  * vertices, or scaling and moving the whole. Keeps every index in range.

@@ -309,13 +309,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         fz_mesh_perturb(&b, &fm);
         break;
     default:
-        soup = (fz_soup *)malloc(sizeof *soup);
-        FZ_CHECK(soup != NULL);
-        fz_soup_from_bytes(&b, soup, 0);
-        fm.pos = soup->pos;
-        fm.tri = soup->tri;
-        fm.nv = soup->nv;
-        fm.nf = soup->nf;
+        soup = fz_soup_view(&b, &fm);
         break;
     }
     if (fm.nf == 0) goto done;

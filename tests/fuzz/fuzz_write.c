@@ -159,13 +159,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (!sh || !fz_mesh_from_shape(sh, &fm)) return 0;
         fz_mesh_perturb(&b, &fm);
     } else {
-        soup = (fz_soup *)malloc(sizeof *soup);
-        FZ_CHECK(soup != NULL);
-        fz_soup_from_bytes(&b, soup, 0);
-        fm.pos = soup->pos;
-        fm.tri = soup->tri;
-        fm.nv = soup->nv;
-        fm.nf = soup->nf;
+        soup = fz_soup_view(&b, &fm);
     }
     MDC_MESH_PARAMS_INIT(&mp);
     mp.allocator = &a;
