@@ -1,5 +1,8 @@
 /* Version, status text, allocation, diagnostics and parameter versioning:
  * the plumbing every stage shares. */
+#if defined(__linux__) && !defined(_DEFAULT_SOURCE)
+#define _DEFAULT_SOURCE /* madvise */
+#endif
 #include "internal.h"
 
 #include <stdio.h>
@@ -8,6 +11,9 @@
 #include <math.h>
 #include <string.h>
 #include <time.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 unsigned mdc_version_number(void) { return MDC_VERSION_NUMBER; }
 
@@ -51,16 +57,47 @@ const char *mdc_stage_name(mdc_stage stage)
 
 /* ---- allocation ---------------------------------------------------------- */
 
+/* Large blocks of the default allocator ask Linux for transparent huge
+ * pages. The first touch of a fresh 4 KiB page costs about 12 us on the
+ * virtual machines we measure on, and a stage that builds 100 MB of records
+ * pays that 25000 times; with 2 MiB pages it pays it 50 times (see
+ * docs/performance.md). Only the whole 2 MiB pages inside the block are
+ * advised, so nothing outside it is touched; the hint changes no byte, and
+ * where the kernel declines it (THP off, no huge page free) nothing changes
+ * but speed. A caller who wants none of this passes its own allocator. */
+#define HUGE_HINT_MIN ((size_t)4 << 20)
+#define HUGE_PAGE ((uintptr_t)2 << 20)
+
+static void huge_hint(void *p, size_t size)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    uintptr_t a, b;
+    if (!p || size < HUGE_HINT_MIN) return;
+    a = ((uintptr_t)p + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1);
+    b = ((uintptr_t)p + size) & ~(HUGE_PAGE - 1);
+    if (b > a) (void)madvise((void *)a, (size_t)(b - a), MADV_HUGEPAGE);
+#else
+    (void)p;
+    (void)size;
+#endif
+}
+
 static void *default_malloc(void *user, size_t size)
 {
+    void *p;
     (void)user;
-    return malloc(size);
+    p = malloc(size);
+    huge_hint(p, size);
+    return p;
 }
 
 static void *default_realloc(void *user, void *ptr, size_t size)
 {
+    void *p;
     (void)user;
-    return realloc(ptr, size);
+    p = realloc(ptr, size);
+    huge_hint(p, size);
+    return p;
 }
 
 static void default_free(void *user, void *ptr)

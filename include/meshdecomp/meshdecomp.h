@@ -117,7 +117,15 @@ typedef struct mdc_diag {
  * that returns NULL makes the calling operation fail cleanly with
  * MDC_ERROR_OUT_OF_MEMORY, freeing whatever it had allocated. The allocator
  * struct is copied: it need not outlive the call that receives it, but
- * `user` must outlive every handle created with it. */
+ * `user` must outlive every handle created with it.
+ *
+ * Where a NULL allocator is accepted, the default is the C library's
+ * malloc, realloc and free. On Linux it also advises transparent huge pages
+ * (madvise MADV_HUGEPAGE) for the whole 2 MiB pages inside each block of
+ * 4 MiB or more: on the virtual machines we measure on, the first touch of
+ * a 4 KiB page costs about 12 us, which is a third of the time of a large
+ * contraction (docs/performance.md). The advice changes no result and no
+ * byte outside the block; pass your own allocator to avoid it. */
 
 typedef struct mdc_allocator {
     void *(*malloc_fn)(void *user, size_t size);
