@@ -20,16 +20,23 @@
  * and the arena is compacted in place when full. Edges need no lists of
  * their own: every live edge has a live triangle, each triangle knows its
  * three edge ids, and contracting (u, v) only changes the edges of v's
- * triangles, which it walks anyway. ATLs and the lists of pending virtual
- * edges are circular lists held by their tail, so two of them join in O(1).
- * One contraction costs O(deg u + deg v) plus as many queue updates:
- * O(n log n) for bounded degree.
+ * triangles, which it walks anyway. A dying triangle records the edge it
+ * dies onto; an edge that merges into another, or the contracted edge whose
+ * ATL passes to a neighbour, forwards to it, so joining two ATLs costs O(1)
+ * and the end resolves each triangle's ATL by following the forwards (one
+ * pass in triangle order, with path halving, instead of walking linked
+ * lists through triangle records one cache miss at a time). Pending virtual
+ * edges are circular lists held by their tail. One contraction costs
+ * O(deg u + deg v) plus as many queue updates: O(n log n) for bounded
+ * degree.
  *
  * The queue. Lengths leave the queue in nearly increasing order, so it is
  * bucketed by the top bits of the length's float representation (a bucket
  * spans 1/128 of an octave): the buckets below a moving limit form a small
  * indexed 4-ary heap that stays in cache, and every other edge sits in an
- * intrusive list of its bucket, where an update is an O(1) unlink and link.
+ * intrusive list of its bucket, where an update is an O(1) unlink and link,
+ * and nothing at all when the new key stays in the edge's bucket (the
+ * bucket's keys are computed afresh when it moves to the heap).
  * When the heap runs dry the next non-empty bucket is heapified. The order
  * is exactly that of one heap over all edges: every edge in a list lies in
  * a bucket at or above the limit, above every key in the heap.
@@ -62,16 +69,23 @@ static uint32_t CTZ64(uint64_t x)
 
 enum { EDGE_LIVE = 0, EDGE_SKELETAL = 1, EDGE_DEAD = 2, EDGE_MERGED = 3 };
 
-typedef struct vrec {
+/* A slot is read in two ways: as a neighbour of a contracted edge (its
+ * position and mark, a few times per contraction) and as an endpoint (its
+ * corners and skeleton links, once). Each way gets its own record, so that
+ * a neighbour costs one cache line: the 32-byte records never straddle
+ * one. */
+typedef struct vhot {
     double pos[3];
+    uint32_t mark;  /* scratch: the surviving slot's edge to this slot */
+    uint32_t part;  /* mesh part */
+} vhot;
+
+typedef struct vrec {
     uint32_t cbeg;  /* corners: pool[cbeg .. cbeg + ccnt); block header at cbeg - 2 */
     uint32_t ccnt;
     uint32_t ccap;
     uint32_t node;  /* skeleton vertex the slot is frozen as, or NONE */
     uint32_t vpend; /* tail of the slot's pending virtual edges */
-    uint32_t mark;  /* scratch: the surviving slot's edge to this slot */
-    uint32_t part;  /* mesh part */
-    uint32_t pad_;
 } vrec;
 
 /* Per-edge and per-triangle data sit in one record each, so that the
@@ -79,12 +93,16 @@ typedef struct vrec {
 typedef struct cedge {
     uint32_t v[2];  /* slots; v[0] is the target edge once merged */
     uint32_t ls;    /* live triangles (low 30 bits) and state (top 2) */
-    uint32_t atl;   /* ATL tail */
+    uint32_t aux;   /* HAS_ATL once some triangle's ATL leads here, and the
+                     * bucket while listed; at the end, the skeletal edge's
+                     * index */
     uint32_t qa;    /* queue: heap slot, or previous in the bucket list */
     uint32_t qb;    /* queue: Q_HEAP, or next in the bucket list */
 } cedge;
 
 #define Q_HEAP 0xfffffffeu
+#define HAS_ATL 0x80000000u
+#define AUX_BUCKET(E) ((E).aux & 0xffffu)
 #define QSHIFT 48 /* bucket = key >> QSHIFT: exponent and 7 mantissa bits */
 #define NBUCKET (1u << 15)
 
@@ -104,7 +122,7 @@ typedef struct equeue {
 typedef struct ctri {
     uint32_t v[3];  /* slot of each corner */
     uint32_t e[3];  /* edge (corner k, corner k+1) */
-    uint32_t anext; /* ATL link */
+    uint32_t anext; /* once dead: the edge it died onto (its ATL owner) */
     uint32_t dead;
 } ctri;
 
@@ -117,6 +135,7 @@ typedef struct cstate {
     size_t nv, nf, ne;
     size_t bytes, peak;
 
+    vhot *P;
     vrec *V;
     cedge *E;
     ctri *T;
@@ -175,21 +194,10 @@ static uint32_t ring_join(uint32_t *next, uint32_t a, uint32_t b)
     return b;
 }
 
-/* As ring_join, for ATLs, whose links live in the triangle records. */
-static uint32_t atl_join(ctri *T, uint32_t a, uint32_t b)
-{
-    uint32_t t;
-    if (a == NONE) return b;
-    if (b == NONE) return a;
-    t = T[a].anext;
-    T[a].anext = T[b].anext;
-    T[b].anext = t;
-    return b;
-}
 
 static uint64_t edge_key(const cstate *s, uint32_t e)
 {
-    const double *a = s->V[s->E[e].v[0]].pos, *b = s->V[s->E[e].v[1]].pos;
+    const double *a = s->P[s->E[e].v[0]].pos, *b = s->P[s->E[e].v[1]].pos;
     double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
     /* a nonnegative float's bits order like its value; rounding the length
      * to float makes near-equal lengths (rounding noise of rotated or
@@ -222,6 +230,7 @@ static void q_link(cstate *s, uint32_t e, uint32_t b)
     uint32_t sent = (uint32_t)s->ne + b, nx = s->q.snext[b];
     s->E[e].qa = sent;
     s->E[e].qb = nx;
+    s->E[e].aux = (s->E[e].aux & HAS_ATL) | b;
     q_set_prev(s, nx, e);
     s->q.snext[b] = e;
     s->q.used[b >> 6] |= (uint64_t)1 << (b & 63);
@@ -336,6 +345,9 @@ static int q_update(cstate *s, uint64_t k)
         else if (k > old) h_sift_down(s, i);
         return 1;
     }
+    /* a listed edge whose key stays in its bucket stays where it is: the
+     * bucket's edges get their keys afresh when it is moved to the heap */
+    if (b == AUX_BUCKET(s->E[e])) return 1;
     q_unlink(s, e);
     if (b < s->q.limit) return h_push(s, k);
     q_link(s, e, b);
@@ -407,8 +419,8 @@ static int new_node(cstate *s, uint32_t v)
     if (!grow_pair(s, (void **)&s->npos, 3 * sizeof(double), (void **)&s->npart, sizeof(uint32_t),
                    s->nn, &s->ncap))
         return 0;
-    memcpy(s->npos + 3 * s->nn, s->V[v].pos, 3 * sizeof(double));
-    s->npart[s->nn] = s->V[v].part;
+    memcpy(s->npos + 3 * s->nn, s->P[v].pos, 3 * sizeof(double));
+    s->npart[s->nn] = s->P[v].part;
     s->V[v].node = (uint32_t)s->nn++;
     return 1;
 }
@@ -482,10 +494,11 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
     s->nv = nv;
     s->nf = nf;
     s->ne = ne;
+    s->P = (vhot *)track_alloc(s, nv, sizeof(vhot));
     s->V = (vrec *)track_alloc(s, nv, sizeof(vrec));
     s->E = (cedge *)track_alloc(s, ne, sizeof(cedge));
     s->T = (ctri *)track_alloc(s, nf, sizeof(ctri));
-    if (!s->V || !s->E || !s->T) return 0;
+    if (!s->P || !s->V || !s->E || !s->T) return 0;
     s->q.sprev = (uint32_t *)track_alloc(s, NBUCKET, sizeof(uint32_t));
     s->q.snext = (uint32_t *)track_alloc(s, NBUCKET, sizeof(uint32_t));
     if (!s->q.sprev || !s->q.snext) return 0;
@@ -495,17 +508,17 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
 
     for (size_t v = 0; v < nv; ++v) {
         vrec *r = &s->V[v];
-        memcpy(r->pos, q + 3 * v, sizeof r->pos);
+        memcpy(s->P[v].pos, q + 3 * v, sizeof s->P[v].pos);
+        s->P[v].mark = NONE;
+        s->P[v].part = 0;
         r->cbeg = r->ccnt = r->ccap = 0;
-        r->node = r->vpend = r->mark = NONE;
-        r->part = 0;
-        r->pad_ = 0;
+        r->node = r->vpend = NONE;
     }
     for (size_t e = 0; e < ne; ++e) {
         s->E[e].v[0] = m->edge_v[2 * e];
         s->E[e].v[1] = m->edge_v[2 * e + 1];
         s->E[e].ls = 0;
-        s->E[e].atl = NONE;
+        s->E[e].aux = 0;
     }
     /* Triangles with a repeated vertex (only in uncleaned meshes) have no
      * area and no edge of their own to collapse onto: they stay out. */
@@ -522,7 +535,7 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
         if (!valid) continue;
         for (int k = 0; k < 3; ++k) {
             s->V[tv[k]].ccap++;
-            s->V[tv[k]].part = m->face_part[t];
+            s->P[tv[k]].part = m->face_part[t];
             s->E[T->e[k]].ls++;
         }
     }
@@ -555,8 +568,7 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
 static void merge_edge(cstate *s, uint32_t e, uint32_t f)
 {
     s->E[f].ls += EDGE_LIVE_COUNT(s->E[e]);
-    s->E[f].atl = atl_join(s->T, s->E[f].atl, s->E[e].atl);
-    s->E[e].atl = NONE;
+    s->E[f].aux |= s->E[e].aux & HAS_ATL; /* e's ATL is f's from now on (e forwards to f) */
     s->E[e].v[0] = f;
     SET_STATE(s->E[e], EDGE_MERGED);
     q_remove(s, e);
@@ -603,8 +615,8 @@ static long contract_edge(cstate *s, uint32_t e0)
         const ctri *T = &s->T[t];
         if (T->dead) continue;
         s->pool[ub + n++] = c;
-        s->V[T->v[k1]].mark = T->e[k];
-        s->V[T->v[k2]].mark = T->e[k2];
+        s->P[T->v[k1]].mark = T->e[k];
+        s->P[T->v[k2]].mark = T->e[k2];
     }
     s->V[u].ccnt = n;
 
@@ -624,13 +636,13 @@ static long contract_edge(cstate *s, uint32_t e0)
             uint32_t e = ej[j], x = xj[j], f;
             cedge *E = &s->E[e];
             if (x == u || EDGE_STATE(*E) != EDGE_LIVE || (E->v[0] != v && E->v[1] != v)) continue;
-            f = s->V[x].mark;
+            f = s->P[x].mark;
             if (f != NONE) {
                 merge_edge(s, e, f);
             } else {
                 if (E->v[0] == v) E->v[0] = u;
                 else E->v[1] = u;
-                s->V[x].mark = e;
+                s->P[x].mark = e;
             }
         }
     }
@@ -650,12 +662,12 @@ static long contract_edge(cstate *s, uint32_t e0)
         y1 = T->v[k1];
         y2 = T->v[k2];
         if (y1 == u || y2 == u) {
-            uint32_t o = y1 == u ? y2 : y1, f = s->V[o].mark;
+            uint32_t o = y1 == u ? y2 : y1, f = s->P[o].mark;
             T->dead = 1;
             s->E[f].ls -= 2;
             s->E[e0].ls -= 1;
-            T->anext = t;
-            s->E[f].atl = atl_join(s->T, s->E[f].atl, t);
+            T->anext = f;
+            s->E[f].aux |= HAS_ATL;
             if (s->ndying == s->dcap &&
                 !track_grow(s, (void **)&s->dying, &s->dcap, s->ndying + 1, sizeof(dying_rec)))
                 return -1;
@@ -716,8 +728,8 @@ static long contract_edge(cstate *s, uint32_t e0)
 
     /* 6. move u to the midpoint; hand ATL(u,v), which collapsed onto the
      * point, to the dying triangles' edge that is now shortest */
-    for (int k = 0; k < 3; ++k) s->V[u].pos[k] = 0.5 * (s->V[u].pos[k] + s->V[v].pos[k]);
-    if (s->E[e0].atl != NONE && s->ndying > 0) {
+    for (int k = 0; k < 3; ++k) s->P[u].pos[k] = 0.5 * (s->P[u].pos[k] + s->P[v].pos[k]);
+    if ((s->E[e0].aux & HAS_ATL) && s->ndying > 0) {
         uint32_t best = s->dying[0].edge;
         uint64_t bk = edge_key(s, best) >> 32;
         for (size_t i = 1; i < s->ndying; ++i) {
@@ -728,10 +740,14 @@ static long contract_edge(cstate *s, uint32_t e0)
                 bk = kk;
             }
         }
-        s->E[best].atl = atl_join(s->T, s->E[best].atl, s->E[e0].atl);
-        s->E[e0].atl = NONE;
+        /* e0 forwards to best, as a merged edge does; no live triangle
+         * refers to e0 any more */
+        s->E[best].aux |= HAS_ATL;
+        s->E[e0].v[0] = best;
+        SET_STATE(s->E[e0], EDGE_MERGED);
+    } else {
+        SET_STATE(s->E[e0], EDGE_DEAD);
     }
-    SET_STATE(s->E[e0], EDGE_DEAD);
 
     /* 7. u's live edges get their new lengths (each neighbour once: its
      * mark is cleared when seen) */
@@ -744,12 +760,12 @@ static long contract_edge(cstate *s, uint32_t e0)
         if (T->dead) continue;
         x1 = T->v[k1];
         x2 = T->v[k2];
-        if (s->V[x1].mark != NONE) {
-            s->V[x1].mark = NONE;
+        if (s->P[x1].mark != NONE) {
+            s->P[x1].mark = NONE;
             if (!q_update(s, edge_key(s, T->e[k]))) return -1;
         }
-        if (s->V[x2].mark != NONE) {
-            s->V[x2].mark = NONE;
+        if (s->P[x2].mark != NONE) {
+            s->P[x2].mark = NONE;
             if (!q_update(s, edge_key(s, T->e[k2]))) return -1;
         }
     }
@@ -757,23 +773,23 @@ static long contract_edge(cstate *s, uint32_t e0)
     /* 8. edges the dying triangles left without triangles are skeletal */
     for (size_t i = 0; i < s->ndying; ++i) {
         uint32_t f = s->dying[i].edge, o = s->dying[i].other;
-        s->V[o].mark = NONE;
+        s->P[o].mark = NONE;
         if (EDGE_STATE(s->E[f]) == EDGE_LIVE && EDGE_LIVE_COUNT(s->E[f]) == 0) {
             SET_STATE(s->E[f], EDGE_SKELETAL);
             q_remove(s, f);
             if (!add_skeletal(s, f, u, o)) return -1;
         }
     }
-    s->V[v].mark = NONE;
-    s->V[u].mark = NONE;
+    s->P[v].mark = NONE;
+    s->P[u].mark = NONE;
     return died;
 }
 
 static void state_free(cstate *s)
 {
     const mdc__alloc *al = s->al;
-    void *arrays[] = {s->V,  s->E,  s->T,     s->pool,  s->npos,    s->npart,  s->sk,
-                      s->vv, s->vnext, s->dying, s->q.key, s->q.sprev, s->q.snext};
+    void *arrays[] = {s->P,  s->V,     s->E,     s->T,     s->pool,    s->npos,    s->npart,
+                      s->sk, s->vv,    s->vnext, s->dying, s->q.key,   s->q.sprev, s->q.snext};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i) mdc__free(al, arrays[i]);
 }
 
@@ -798,17 +814,74 @@ static double tri_area(const double *q, const uint32_t *t)
     return 0.5 * sqrt(x * x + y * y + z * z);
 }
 
+/* ATLs are cut in blocks of ABLOCK triangles (in ATL order), each with its
+ * bounding box, so that a plane skips the blocks it cannot cross. */
+#define ABLOCK 32u
+
+typedef struct atl_blocks {
+    uint32_t *first; /* per edge: its first block; ne + 1 entries */
+    double *box;     /* per block: centre[3], half extent[3] */
+} atl_blocks;
+
+static int blocks_make(const mdc__alloc *al, const mdc_mesh *m, const double *q, const mdc__skel *r,
+                       atl_blocks *b)
+{
+    size_t nb = 0;
+    b->first = (uint32_t *)mdc__malloc_array(al, r->ne + 1, sizeof(uint32_t));
+    if (!b->first) return 0;
+    for (size_t e = 0; e < r->ne; ++e) {
+        b->first[e] = (uint32_t)nb;
+        nb += (r->atl_off[e + 1] - r->atl_off[e] + ABLOCK - 1) / ABLOCK;
+    }
+    b->first[r->ne] = (uint32_t)nb;
+    b->box = (double *)mdc__malloc_array(al, nb ? nb : 1, 6 * sizeof(double));
+    if (!b->box) return 0;
+    for (size_t e = 0; e < r->ne; ++e)
+        for (uint32_t k = b->first[e]; k < b->first[e + 1]; ++k) {
+            uint32_t i0 = r->atl_off[e] + (k - b->first[e]) * ABLOCK, i1 = i0 + ABLOCK;
+            double lo[3] = {DBL_MAX, DBL_MAX, DBL_MAX}, hi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
+            if (i1 > r->atl_off[e + 1]) i1 = r->atl_off[e + 1];
+            for (uint32_t i = i0; i < i1; ++i)
+                for (int c = 0; c < 3; ++c) {
+                    const double *x = q + 3 * (size_t)m->tri[3 * (size_t)r->atl[i] + (size_t)c];
+                    for (int j = 0; j < 3; ++j) {
+                        if (x[j] < lo[j]) lo[j] = x[j];
+                        if (x[j] > hi[j]) hi[j] = x[j];
+                    }
+                }
+            for (int j = 0; j < 3; ++j) {
+                b->box[6 * (size_t)k + (size_t)j] = 0.5 * (lo[j] + hi[j]);
+                b->box[6 * (size_t)k + 3 + (size_t)j] = 0.5 * (hi[j] - lo[j]);
+            }
+        }
+    return 1;
+}
+
 /* Adds to (*len, acc) the plane's crossings of the triangles of ATL(e),
  * and appends the crossing points to pts (2 per crossed triangle; *npts
- * counts points, *cap the room). Returns 0 when memory ran out. */
-static int cut_atl(const mdc__alloc *al, const mdc_mesh *m, const double *q, const mdc__skel *r, uint32_t e,
-                   const double *pv, const double *d, double *len, double *acc, double **pts, size_t *npts,
-                   size_t *cap)
+ * counts points, *cap the room). Returns 0 when memory ran out. A block
+ * whose box lies wholly on one side, by a margin far above the rounding of
+ * the signed distances, holds no crossing and is skipped: the sums come out
+ * as if every triangle had been tried. */
+static int cut_atl(const mdc__alloc *al, const mdc_mesh *m, const double *q, const mdc__skel *r,
+                   const atl_blocks *bl, uint32_t e, const double *pv, const double *d, double *len,
+                   double *acc, double **pts, size_t *npts, size_t *cap)
 {
     for (uint32_t i = r->atl_off[e]; i < r->atl_off[e + 1]; ++i) {
-        const uint32_t *tv = m->tri + 3 * (size_t)r->atl[i];
+        const uint32_t *tv;
         double s3[3], pt[2][3];
         int np2 = 0;
+        if ((i - r->atl_off[e]) % ABLOCK == 0) {
+            const double *bx = bl->box + 6 * (size_t)(bl->first[e] + (i - r->atl_off[e]) / ABLOCK);
+            double sc = (bx[0] - pv[0]) * d[0] + (bx[1] - pv[1]) * d[1] + (bx[2] - pv[2]) * d[2];
+            double ext = fabs(d[0]) * bx[3] + fabs(d[1]) * bx[4] + fabs(d[2]) * bx[5];
+            double tol = 1e-9 * (1.0 + fabs(sc) + ext);
+            if (sc - ext >= tol || sc + ext <= -tol) {
+                i += ABLOCK - 1; /* the loop's ++i moves to the next block */
+                continue;
+            }
+        }
+        tv = m->tri + 3 * (size_t)r->atl[i];
         for (int k = 0; k < 3; ++k) {
             const double *x = q + 3 * (size_t)tv[k];
             s3[k] = (x[0] - pv[0]) * d[0] + (x[1] - pv[1]) * d[1] + (x[2] - pv[2]) * d[2];
@@ -978,7 +1051,8 @@ static int recentre(const mdc__alloc *al, const mdc_mesh *m, const double *q, md
     double *pts = NULL;
     size_t cap = 0;
     int ok = 0;
-    if (!deg || !inc || !sk1 || !np) goto done;
+    atl_blocks bl = {NULL, NULL};
+    if (!deg || !inc || !sk1 || !np || !blocks_make(al, m, q, r, &bl)) goto done;
     memset(sk1, 0xff, (r->nn ? r->nn : 1) * sizeof(uint32_t));
     for (size_t e = 0; e < r->ne; ++e)
         for (int j = 0; j < 2; ++j) {
@@ -1013,7 +1087,7 @@ static int recentre(const mdc__alloc *al, const mdc_mesh *m, const double *q, md
         for (int j = 0; j < (int)deg[v]; ++j) {
             uint32_t e = two[j];
             if (e >= r->nskel) e = sk1[oth[j]];
-            if (e != NONE && !cut_atl(al, m, q, r, e, pv, d, &len, acc, &pts, &npts, &cap)) goto done;
+            if (e != NONE && !cut_atl(al, m, q, r, &bl, e, pv, d, &len, acc, &pts, &npts, &cap)) goto done;
         }
         if (len > 0.0) {
             double c[3], off2 = 0.0, radius = len / (2.0 * 3.14159265358979323846), far2 = 0.0;
@@ -1044,6 +1118,8 @@ done:
     mdc__free(al, sk1);
     mdc__free(al, np);
     mdc__free(al, pts);
+    mdc__free(al, bl.first);
+    mdc__free(al, bl.box);
     return ok;
 }
 
@@ -1101,6 +1177,8 @@ mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *
                 const cedge *n2 = &s.E[(uint32_t)bk];
                 PREFETCH(&s.V[n2->v[0]]);
                 PREFETCH(&s.V[n2->v[1]]);
+                PREFETCH(&s.P[n2->v[0]]);
+                PREFETCH(&s.P[n2->v[1]]);
             }
         }
         died = contract_edge(&s, e0);
@@ -1140,16 +1218,23 @@ mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *
         memcpy(r.npos, s.npos, r.nn * 3 * sizeof(double));
         memcpy(r.npart, s.npart, r.nn * sizeof(uint32_t));
     }
-    memset(r.tri_edge, 0xff, m->nf * sizeof(uint32_t));
     for (size_t i = 0; i < s.nsk; ++i) {
-        uint32_t tail = s.E[s.sk[3 * i + 2]].atl, x = tail;
         r.ev[2 * i] = s.sk[3 * i];
         r.ev[2 * i + 1] = s.sk[3 * i + 1];
-        if (tail == NONE) continue;
-        do {
-            x = s.T[x].anext;
-            r.tri_edge[x] = (uint32_t)i;
-        } while (x != tail);
+        s.E[s.sk[3 * i + 2]].aux = (uint32_t)i;
+    }
+    /* each triangle's ATL: follow the edge it died onto through the merges
+     * (halving the paths as it goes) to the skeletal edge at the end */
+    for (size_t t = 0; t < m->nf; ++t) {
+        uint32_t e = s.T[t].anext;
+        r.tri_edge[t] = NONE;
+        if (e == NONE) continue;
+        while (EDGE_STATE(s.E[e]) == EDGE_MERGED) {
+            uint32_t f = s.E[e].v[0];
+            if (EDGE_STATE(s.E[f]) == EDGE_MERGED) s.E[e].v[0] = s.E[f].v[0];
+            e = f;
+        }
+        if (EDGE_STATE(s.E[e]) == EDGE_SKELETAL) r.tri_edge[t] = s.E[e].aux;
     }
     for (size_t i = 0; i < s.nvv; ++i) {
         r.ev[2 * (s.nsk + i)] = s.vv[2 * i];
