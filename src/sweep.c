@@ -456,6 +456,26 @@ typedef struct seg {
     double a[3], b[3];
 } seg;
 
+/* What the sweep keeps per triangle, in one record: the loops and the front
+ * look at several of these fields for every triangle they meet, and one
+ * record is one cache miss where separate arrays were six. */
+typedef struct trec {
+    uint32_t stamp;    /* the sweep that reached it */
+    uint32_t secstamp; /* step at which a loop walk used it */
+    uint32_t front_at; /* sample at which it was reached */
+    uint8_t state;     /* 1 front, 2 swept */
+    uint8_t nbelow;    /* vertices below the plane when last looked at */
+    uint8_t valid;     /* three distinct vertices */
+    uint8_t assigned;  /* d->tri_comp[t] != NONE, kept in step with it */
+} trec;
+
+/* A vertex's signed distance to the plane, and the plane it belongs to. */
+typedef struct vcache {
+    double d;
+    uint32_t id;
+    uint32_t pad_;
+} vcache;
+
 typedef struct sstate {
     mdc_decomp *d;
     const mdc_mesh *m;
@@ -463,15 +483,9 @@ typedef struct sstate {
     const mdc__alloc *al;
     uint32_t cur;         /* stamp of the current sweep */
     uint32_t step;        /* stamp of the current step, for edge records */
-    uint32_t *stamp;      /* nf */
-    uint32_t *front_at;   /* nf: sample at which the triangle was reached */
-    uint8_t *state;       /* nf: 1 front, 2 swept */
-    uint8_t *nbelow;      /* nf: vertices below the plane when last looked at */
-    uint8_t *valid;       /* nf: three distinct vertices */
+    trec *tr;             /* nf */
     double *area;         /* nf */
-    uint32_t *secstamp;   /* nf: step at which a loop walk used the triangle */
-    uint32_t *vd_id;      /* nv: plane the cached distance belongs to */
-    double *vd;           /* nv: cached signed distance to the plane */
+    vcache *vc;           /* nv: cached signed distances to the plane */
     uint32_t plane_id;
     double *tnorm;        /* 3 nf: unit triangle normals */
     double *part_area;    /* per mesh part, normalized frame */
@@ -566,13 +580,14 @@ static int classify(sstate *s, uint32_t t, const double *p, const double *n, dou
     int below = 0;
     for (int k = 0; k < 3; ++k) {
         uint32_t v = s->m->tri[3 * (size_t)t + k];
-        if (s->vd_id[v] != s->plane_id) {
+        vcache *c = &s->vc[v];
+        if (c->id != s->plane_id) {
             const double *x = s->q + 3 * (size_t)v;
             double dd[3] = {x[0] - p[0], x[1] - p[1], x[2] - p[2]};
-            s->vd[v] = dot3(dd, n);
-            s->vd_id[v] = s->plane_id;
+            c->d = dot3(dd, n);
+            c->id = s->plane_id;
         }
-        dv[k] = s->vd[v];
+        dv[k] = c->d;
         below += dv[k] < 0.0;
     }
     return below;
@@ -582,7 +597,7 @@ static int classify(sstate *s, uint32_t t, const double *p, const double *n, dou
 static void plane_changed(sstate *s)
 {
     if (++s->plane_id == 0) {
-        memset(s->vd_id, 0, s->m->nv * sizeof(uint32_t));
+        for (size_t v = 0; v < s->m->nv; ++v) s->vc[v].id = 0;
         s->plane_id = 1;
     }
 }
@@ -607,7 +622,7 @@ static int reach_neighbours(sstate *s, uint32_t t0, const double *p, const doubl
                 uint32_t g = m->edge_face[i];
                 double dv[3];
                 int below;
-                if (g == t || s->stamp[g] == s->cur || s->d->tri_comp[g] != NONE || !s->valid[g]) continue;
+                if (g == t || s->tr[g].stamp == s->cur || s->tr[g].assigned || !s->tr[g].valid) continue;
                 below = classify(s, g, p, n, dv);
                 if (below == 0) continue;
                 if (below == 3) {
@@ -630,16 +645,16 @@ static int reach_neighbours(sstate *s, uint32_t t0, const double *p, const doubl
                     }
                     if (best > s->near_r2) continue;
                 }
-                s->stamp[g] = s->cur;
-                s->front_at[g] = sample;
+                s->tr[g].stamp = s->cur;
+                s->tr[g].front_at = sample;
                 s->visited_area += s->area[g];
                 if (!vec_push(s->al, &s->visited, g)) return 0;
-                s->nbelow[g] = (uint8_t)below;
+                s->tr[g].nbelow = (uint8_t)below;
                 if (below == 3) {
-                    s->state[g] = 2;
+                    s->tr[g].state = 2;
                     if (!vec_push(s->al, &s->stack, g)) return 0;
                 } else {
-                    s->state[g] = 1;
+                    s->tr[g].state = 1;
                     if (!vec_push(s->al, &s->nfront, g)) return 0;
                 }
             }
@@ -692,7 +707,8 @@ static uint32_t across(sstate *s, uint32_t t, uint32_t e)
     if (many && s->ecur_step[e] == s->step) i = s->ecur[e];
     for (; i < end; ++i) {
         uint32_t g = m->edge_face[i];
-        if (g != t && s->d->tri_comp[g] == NONE && s->valid[g] && s->secstamp[g] != s->step) break;
+        const trec *r = &s->tr[g];
+        if (g != t && !r->assigned && r->valid && r->secstamp != s->step) break;
     }
     if (many) {
         s->ecur_step[e] = s->step;
@@ -710,11 +726,11 @@ static int edge_of(const sstate *s, uint32_t t, uint32_t e)
 /* A triangle a loop walked into joins the sweep if it was not in it. */
 static int adopt(sstate *s, uint32_t g, uint32_t sample)
 {
-    if (s->stamp[g] == s->cur) return 1;
-    s->stamp[g] = s->cur;
-    s->front_at[g] = sample;
-    s->state[g] = 1;
-    s->nbelow[g] = 1; /* it straddles the plane; its neighbours get a look next step */
+    if (s->tr[g].stamp == s->cur) return 1;
+    s->tr[g].stamp = s->cur;
+    s->tr[g].front_at = sample;
+    s->tr[g].state = 1;
+    s->tr[g].nbelow = 1; /* it straddles the plane; its neighbours get a look next step */
     s->visited_area += s->area[g];
     return vec_push(s->al, &s->visited, g) && vec_push(s->al, &s->nfront, g);
 }
@@ -734,7 +750,7 @@ static int walk(sstate *s, uint32_t start, uint32_t from, uint32_t via, const do
         seg *sg;
         int k;
         if (g == NONE) return from != start && edge_of(s, start, via) ? 1 : 0;
-        s->secstamp[g] = s->step;
+        s->tr[g].secstamp = s->step;
         if (!tri_cut(s, g, p, n, ge, gp)) return 0; /* cannot happen: g holds the crossed edge */
         if (!adopt(s, g, sample)) return -1;
         k = ge[0] == via ? 1 : 0;
@@ -783,7 +799,7 @@ static int cross_section(sstate *s, const double *p, const double *n, mdc_sweep_
     s->step++;
     if (s->step == 0) {
         /* the stamp wrapped: forget every old mark */
-        memset(s->secstamp, 0, m->nf * sizeof(uint32_t));
+        for (size_t t = 0; t < m->nf; ++t) s->tr[t].secstamp = 0;
         if (s->ecur_step) memset(s->ecur_step, 0, m->ne * sizeof(uint32_t));
         s->step = 1;
     }
@@ -792,9 +808,9 @@ static int cross_section(sstate *s, const double *p, const double *n, mdc_sweep_
         double p0[2][3], len = 0.0, area2[3] = {0, 0, 0}, nsum[3] = {0, 0, 0}, cen[3] = {0, 0, 0};
         size_t nfwd, no;
         int closed;
-        if (s->secstamp[t0] == s->step || s->d->tri_comp[t0] != NONE) continue;
+        if (s->tr[t0].secstamp == s->step || s->tr[t0].assigned) continue;
         if (!tri_cut(s, t0, p, n, e0, p0)) continue;
-        s->secstamp[t0] = s->step;
+        s->tr[t0].secstamp = s->step;
         /* backward part first (collected reversed), then t0, then forward */
         s->nseg = 0;
         closed = walk(s, t0, t0, e0[0], p0[0], p, n, sample, 0);
@@ -1013,7 +1029,7 @@ static int sweep_branch(sstate *s, uint32_t b)
         for (uint32_t j = sk->atl_off[e]; j < sk->atl_off[e + 1]; ++j) {
             uint32_t tt = sk->atl[j];
             double dv[3], mn;
-            if (d->tri_comp[tt] != NONE || !s->valid[tt]) continue;
+            if (s->tr[tt].assigned || !s->tr[tt].valid) continue;
             classify(s, tt, lp, n, dv);
             mn = dv[0] < dv[1] ? (dv[0] < dv[2] ? dv[0] : dv[2]) : (dv[1] < dv[2] ? dv[1] : dv[2]);
             if (mn < seed_d || (mn == seed_d && tt < seedt)) {
@@ -1043,10 +1059,10 @@ static int sweep_branch(sstate *s, uint32_t b)
     /* the plane starts at the seed's lowest vertex */
     for (int c = 0; c < 3; ++c) p[c] = lp[c] + seed_d * n[c];
     plane_changed(s);
-    s->stamp[seedt] = s->cur;
-    s->front_at[seedt] = 0;
-    s->state[seedt] = 1;
-    s->nbelow[seedt] = 0;
+    s->tr[seedt].stamp = s->cur;
+    s->tr[seedt].front_at = 0;
+    s->tr[seedt].state = 1;
+    s->tr[seedt].nbelow = 0;
     s->visited_area = s->area[seedt];
     if (!vec_push(s->al, &s->front, seedt) || !vec_push(s->al, &s->visited, seedt)) return 0;
     budget = 4.0 * br->weight[b] + 1e-300;
@@ -1114,13 +1130,13 @@ static int sweep_branch(sstate *s, uint32_t b)
             uint32_t tt = s->front.v[i];
             double dv[3];
             int below = classify(s, tt, p, n, dv);
-            if (below == 3) s->state[tt] = 2;
+            if (below == 3) s->tr[tt].state = 2;
             else if (!vec_push(s->al, &s->nfront, tt)) return 0;
             /* A neighbour can only have been left out while none of its
              * vertices was below; one of this triangle's going below is
              * what can change that, so only then look again. */
-            if (below > s->nbelow[tt] && !reach_neighbours(s, tt, p, n, sample)) return 0;
-            s->nbelow[tt] = (uint8_t)below;
+            if (below > s->tr[tt].nbelow && !reach_neighbours(s, tt, p, n, sample)) return 0;
+            s->tr[tt].nbelow = (uint8_t)below;
         }
         {
             vec32 tmp = s->front;
@@ -1224,7 +1240,7 @@ static int extract(sstate *s, uint32_t b, double *scratch_d, uint32_t *cuts, uin
         if (nc == 0) break;
         for (size_t i = 0; i < s->visited.n; ++i) {
             uint32_t tt = s->visited.v[i];
-            if (d->tri_comp[tt] == NONE && s->front_at[tt] <= cuts[0]) area += s->area[tt];
+            if (!s->tr[tt].assigned && s->tr[tt].front_at <= cuts[0]) area += s->area[tt];
         }
         if (cp.min_cut > 0 && area > 0.5 * s->part_area[d->br.part[b]]) {
             /* looking past the small piece found no limb, only most of
@@ -1247,8 +1263,9 @@ static int extract(sstate *s, uint32_t b, double *scratch_d, uint32_t *cuts, uin
         size_t count = 0;
         for (size_t i = 0; i < s->visited.n; ++i) {
             uint32_t tt = s->visited.v[i];
-            if (d->tri_comp[tt] == NONE && s->front_at[tt] <= c) {
+            if (!s->tr[tt].assigned && s->tr[tt].front_at <= c) {
                 d->tri_comp[tt] = id;
+                s->tr[tt].assigned = 1;
                 ++count;
             }
         }
@@ -1301,10 +1318,10 @@ static int save_samples(sstate *s, const uint32_t *crit)
 static void sstate_free(sstate *s)
 {
     const mdc__alloc *al = s->al;
-    void *a[] = {s->stamp, s->front_at, s->state, s->nbelow, s->valid, s->area, s->secstamp,
+    void *a[] = {s->tr, s->area,
                  s->segs, s->front.v, s->nfront.v, s->stack.v, s->visited.v, s->st,
                  s->sf, s->sf2, s->sg, s->sp, s->sn, s->sfs, s->sh, s->comp_branch, s->comp_t0,
-                 s->comp_t1, s->comp_plane, s->limb, s->fork_at, s->fork_size, s->vd_id, s->vd, s->tnorm, s->part_area,
+                 s->comp_t1, s->comp_plane, s->limb, s->fork_at, s->fork_size, s->vc, s->tnorm, s->part_area,
                  s->reach_stamp, s->ecur, s->ecur_step};
     for (size_t i = 0; i < sizeof a / sizeof a[0]; ++i) mdc__free(al, a[i]);
     mdc__buf_free(al, &s->all);
@@ -1326,16 +1343,10 @@ mdc_status mdc__sweep_all(mdc_decomp *d, const mdc__progress *prog, mdc_diag *di
     s.q = d->q;
     s.al = al;
     d->tri_comp = (uint32_t *)mdc__malloc_array(al, m->nf ? m->nf : 1, sizeof(uint32_t));
-    s.stamp = (uint32_t *)mdc__calloc_array(al, m->nf ? m->nf : 1, sizeof(uint32_t));
-    s.front_at = (uint32_t *)mdc__malloc_array(al, m->nf ? m->nf : 1, sizeof(uint32_t));
-    s.state = (uint8_t *)mdc__calloc_array(al, m->nf ? m->nf : 1, 1);
-    s.nbelow = (uint8_t *)mdc__calloc_array(al, m->nf ? m->nf : 1, 1);
-    s.valid = (uint8_t *)mdc__malloc_array(al, m->nf ? m->nf : 1, 1);
+    s.tr = (trec *)mdc__calloc_array(al, m->nf ? m->nf : 1, sizeof(trec));
     s.area = (double *)mdc__malloc_array(al, m->nf ? m->nf : 1, sizeof(double));
-    s.secstamp = (uint32_t *)mdc__calloc_array(al, m->nf ? m->nf : 1, sizeof(uint32_t));
     s.limb = (double *)mdc__calloc_array(al, d->skel.nn ? d->skel.nn : 1, sizeof(double));
-    s.vd_id = (uint32_t *)mdc__calloc_array(al, m->nv ? m->nv : 1, sizeof(uint32_t));
-    s.vd = (double *)mdc__malloc_array(al, m->nv ? m->nv : 1, sizeof(double));
+    s.vc = (vcache *)mdc__calloc_array(al, m->nv ? m->nv : 1, sizeof(vcache));
     s.tnorm = (double *)mdc__malloc_array(al, m->nf ? m->nf : 1, 3 * sizeof(double));
     s.part_area = (double *)mdc__calloc_array(al, m->nparts ? m->nparts : 1, sizeof(double));
     s.reach_stamp = (uint32_t *)mdc__calloc_array(al, m->ne ? m->ne : 1, sizeof(uint32_t));
@@ -1345,13 +1356,12 @@ mdc_status mdc__sweep_all(mdc_decomp *d, const mdc__progress *prog, mdc_diag *di
         if (!s.ecur || !s.ecur_step) goto done;
     }
     d->sw.sample_off = (uint32_t *)mdc__calloc_array(al, d->br.nb + 1, sizeof(uint32_t));
-    if (!d->tri_comp || !s.stamp || !s.front_at || !s.state || !s.nbelow || !s.valid || !s.area || !s.secstamp ||
-        !s.limb || !s.vd_id || !s.vd || !s.tnorm || !s.part_area || !s.reach_stamp || !d->sw.sample_off)
+    if (!d->tri_comp || !s.tr || !s.area || !s.limb || !s.vc || !s.tnorm || !s.part_area || !s.reach_stamp || !d->sw.sample_off)
         goto done;
     memset(d->tri_comp, 0xff, (m->nf ? m->nf : 1) * sizeof(uint32_t));
     for (size_t t = 0; t < m->nf; ++t) {
         const uint32_t *tv = m->tri + 3 * t;
-        s.valid[t] = (uint8_t)(tv[0] != tv[1] && tv[1] != tv[2] && tv[0] != tv[2]);
+        s.tr[t].valid = (uint8_t)(tv[0] != tv[1] && tv[1] != tv[2] && tv[0] != tv[2]);
         s.area[t] = tri_area(d->q, tv);
         s.part_area[m->face_part[t]] += s.area[t];
         tri_normal(d->q, tv, s.tnorm + 3 * t);
