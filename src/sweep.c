@@ -23,7 +23,7 @@
 #include <string.h>
 
 #define NONE UINT32_MAX
-#define MAX_STEPS_PER_LENGTH 2048.0
+#define MAX_STEPS_PER_LENGTH 1536.0
 #define FRONT_WORK 32.0
 #ifndef VERTEX_MARGIN
 #define VERTEX_MARGIN 1e-3
