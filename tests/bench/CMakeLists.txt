@@ -10,6 +10,8 @@ endfunction()
 
 mdc_add_bench(render)
 mdc_add_bench(load)
+mdc_add_bench(pages)
+target_compile_options(bench_pages PRIVATE ${MDC_WARNINGS})
 
 # ---- contraction and the whole pipeline (issues 4 and 6) ----
 set(MDC_BENCH_SHARED "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "Shared data for the benchmarks")
