@@ -487,6 +487,8 @@ typedef struct sstate {
     double *area;         /* nf */
     vcache *vc;           /* nv: cached signed distances to the plane */
     uint32_t plane_id;
+    double pe[3];         /* the plane's point when it last turned */
+    double shift;         /* how far it moved along its normal since */
     double *tnorm;        /* 3 nf: unit triangle normals */
     double *part_area;    /* per mesh part, normalized frame */
     /* edges shared by many triangles (only without cleanup): an edge's
@@ -571,11 +573,13 @@ static int push_sample(sstate *s, double t, double f, double f2, uint32_t h, dou
     return 1;
 }
 
-/* Signed distances of a triangle's vertices to the plane; returns how many
- * are strictly below it. A vertex's distance is computed once per plane
- * (s->plane_id changes whenever the plane moves or turns): the triangles of
- * the front share their vertices about six times over. */
-static int classify(sstate *s, uint32_t t, const double *p, const double *n, double *dv)
+/* Signed distances of a triangle's vertices to the plane (normal n);
+ * returns how many are strictly below it. A vertex's distance from the
+ * plane as it was when it last turned is computed once (s->plane_id
+ * changes whenever the plane turns): the triangles of the front share their
+ * vertices about six times over, and a step along the normal only
+ * subtracts the distance moved. */
+static int classify(sstate *s, uint32_t t, const double *n, double *dv)
 {
     int below = 0;
     for (int k = 0; k < 3; ++k) {
@@ -583,19 +587,22 @@ static int classify(sstate *s, uint32_t t, const double *p, const double *n, dou
         vcache *c = &s->vc[v];
         if (c->id != s->plane_id) {
             const double *x = s->q + 3 * (size_t)v;
-            double dd[3] = {x[0] - p[0], x[1] - p[1], x[2] - p[2]};
+            double dd[3] = {x[0] - s->pe[0], x[1] - s->pe[1], x[2] - s->pe[2]};
             c->d = dot3(dd, n);
             c->id = s->plane_id;
         }
-        dv[k] = c->d;
+        dv[k] = c->d - s->shift;
         below += dv[k] < 0.0;
     }
     return below;
 }
 
-/* The plane moved or turned: every cached vertex distance is stale. */
-static void plane_changed(sstate *s)
+/* The plane turned, or was put through point p: every cached vertex
+ * distance is stale. */
+static void plane_changed(sstate *s, const double *p)
 {
+    memcpy(s->pe, p, sizeof s->pe);
+    s->shift = 0.0;
     if (++s->plane_id == 0) {
         for (size_t v = 0; v < s->m->nv; ++v) s->vc[v].id = 0;
         s->plane_id = 1;
@@ -605,7 +612,7 @@ static void plane_changed(sstate *s)
 /* Reaches the neighbours of triangle t across its edges: those with a
  * vertex below the plane join the front, or the swept region when wholly
  * below (and then their neighbours are looked at too). */
-static int reach_neighbours(sstate *s, uint32_t t0, const double *p, const double *n, uint32_t sample)
+static int reach_neighbours(sstate *s, uint32_t t0, const double *n, uint32_t sample)
 {
     const mdc_mesh *m = s->m;
     s->stack.n = 0;
@@ -623,7 +630,7 @@ static int reach_neighbours(sstate *s, uint32_t t0, const double *p, const doubl
                 double dv[3];
                 int below;
                 if (g == t || s->tr[g].stamp == s->cur || s->tr[g].assigned || !s->tr[g].valid) continue;
-                below = classify(s, g, p, n, dv);
+                below = classify(s, g, n, dv);
                 if (below == 0) continue;
                 if (below == 3) {
                     /* A plane that left a thin branch for a thick body
@@ -674,12 +681,12 @@ typedef struct section {
 
 /* Where the plane crosses triangle t: 0 when it does not straddle it;
  * otherwise the two crossed edges and their crossing points. */
-static int tri_cut(sstate *s, uint32_t t, const double *p, const double *n, uint32_t e[2],
+static int tri_cut(sstate *s, uint32_t t, const double *n, uint32_t e[2],
                    double pt[2][3])
 {
     const mdc_mesh *m = s->m;
     double dv[3];
-    int below = classify(s, t, p, n, dv), nce = 0;
+    int below = classify(s, t, n, dv), nce = 0;
     if (below == 0 || below == 3) return 0;
     for (int k = 0; k < 3 && nce < 2; ++k) {
         int k2 = (k + 1) % 3;
@@ -740,7 +747,7 @@ static int adopt(sstate *s, uint32_t g, uint32_t sample)
  * collecting them for prepending (backward). Returns 1 when the walk came
  * back to `start` (a closed loop), 0 when it ended open, -1 on no memory. */
 static int walk(sstate *s, uint32_t start, uint32_t from, uint32_t via, const double *via_pt,
-                const double *p, const double *n, uint32_t sample, int forward)
+                const double *n, uint32_t sample, int forward)
 {
     double cur_pt[3];
     memcpy(cur_pt, via_pt, sizeof cur_pt);
@@ -751,7 +758,7 @@ static int walk(sstate *s, uint32_t start, uint32_t from, uint32_t via, const do
         int k;
         if (g == NONE) return from != start && edge_of(s, start, via) ? 1 : 0;
         s->tr[g].secstamp = s->step;
-        if (!tri_cut(s, g, p, n, ge, gp)) return 0; /* cannot happen: g holds the crossed edge */
+        if (!tri_cut(s, g, n, ge, gp)) return 0; /* cannot happen: g holds the crossed edge */
         if (!adopt(s, g, sample)) return -1;
         k = ge[0] == via ? 1 : 0;
         if (!grow(s->al, (void **)&s->segs, &s->cseg, s->nseg + 1, sizeof(seg))) return -1;
@@ -809,11 +816,11 @@ static int cross_section(sstate *s, const double *p, const double *n, mdc_sweep_
         size_t nfwd, no;
         int closed;
         if (s->tr[t0].secstamp == s->step || s->tr[t0].assigned) continue;
-        if (!tri_cut(s, t0, p, n, e0, p0)) continue;
+        if (!tri_cut(s, t0, n, e0, p0)) continue;
         s->tr[t0].secstamp = s->step;
         /* backward part first (collected reversed), then t0, then forward */
         s->nseg = 0;
-        closed = walk(s, t0, t0, e0[0], p0[0], p, n, sample, 0);
+        closed = walk(s, t0, t0, e0[0], p0[0], n, sample, 0);
         if (closed < 0) return 0;
         {
             /* reverse the backward part into walking order */
@@ -830,7 +837,7 @@ static int cross_section(sstate *s, const double *p, const double *n, mdc_sweep_
         s->nseg++;
         nfwd = s->nseg;
         if (!closed) {
-            int r = walk(s, t0, t0, e0[1], p0[1], p, n, sample, 1);
+            int r = walk(s, t0, t0, e0[1], p0[1], n, sample, 1);
             if (r < 0) return 0;
         }
         (void)nfwd;
@@ -1023,14 +1030,14 @@ static int sweep_branch(sstate *s, uint32_t b)
 
     /* seed: the unassigned triangle of the branch's ATLs lying furthest
      * behind the plane through the leaf, preferring the first edges */
-    plane_changed(s);
+    plane_changed(s, lp);
     for (uint32_t i = br->edge_off[b]; i < br->edge_off[b + 1] && seedt == NONE; ++i) {
         uint32_t e = br->edges[i];
         for (uint32_t j = sk->atl_off[e]; j < sk->atl_off[e + 1]; ++j) {
             uint32_t tt = sk->atl[j];
             double dv[3], mn;
             if (s->tr[tt].assigned || !s->tr[tt].valid) continue;
-            classify(s, tt, lp, n, dv);
+            classify(s, tt, n, dv);
             mn = dv[0] < dv[1] ? (dv[0] < dv[2] ? dv[0] : dv[2]) : (dv[1] < dv[2] ? dv[1] : dv[2]);
             if (mn < seed_d || (mn == seed_d && tt < seedt)) {
                 seed_d = mn;
@@ -1058,7 +1065,7 @@ static int sweep_branch(sstate *s, uint32_t b)
     }
     /* the plane starts at the seed's lowest vertex */
     for (int c = 0; c < 3; ++c) p[c] = lp[c] + seed_d * n[c];
-    plane_changed(s);
+    plane_changed(s, p);
     s->tr[seedt].stamp = s->cur;
     s->tr[seedt].front_at = 0;
     s->tr[seedt].state = 1;
@@ -1103,7 +1110,7 @@ static int sweep_branch(sstate *s, uint32_t b)
             }
             for (size_t i = 0; i < s->front.n; ++i) {
                 double dv[3];
-                classify(s, s->front.v[i], p, n, dv);
+                classify(s, s->front.v[i], n, dv);
                 for (int k = 0; k < 3; ++k)
                     if (dv[k] > floor_step && dv[k] < delta) delta = dv[k];
             }
@@ -1115,7 +1122,7 @@ static int sweep_branch(sstate *s, uint32_t b)
         }
         if (!(delta > 0.0)) delta = 1e-9;
         for (int c = 0; c < 3; ++c) p[c] += delta * n[c];
-        plane_changed(s);
+        s->shift += delta; /* the plane moved along its normal */
         t += delta;
         ++sample;
 
@@ -1129,13 +1136,13 @@ static int sweep_branch(sstate *s, uint32_t b)
         for (size_t i = 0; i < s->front.n; ++i) {
             uint32_t tt = s->front.v[i];
             double dv[3];
-            int below = classify(s, tt, p, n, dv);
+            int below = classify(s, tt, n, dv);
             if (below == 3) s->tr[tt].state = 2;
             else if (!vec_push(s->al, &s->nfront, tt)) return 0;
             /* A neighbour can only have been left out while none of its
              * vertices was below; one of this triangle's going below is
              * what can change that, so only then look again. */
-            if (below > s->tr[tt].nbelow && !reach_neighbours(s, tt, p, n, sample)) return 0;
+            if (below > s->tr[tt].nbelow && !reach_neighbours(s, tt, n, sample)) return 0;
             s->tr[tt].nbelow = (uint8_t)below;
         }
         {
@@ -1173,7 +1180,7 @@ static int sweep_branch(sstate *s, uint32_t b)
             turn_towards(n, sec.ns, max_turn);
             /* keep the plane through the section's centre */
             if (sec.f > 0) memcpy(p, sec.centroid, sizeof p);
-            plane_changed(s);
+            plane_changed(s, p);
         }
 
         /* 5. stop: the branch is done when its end is behind the plane, or

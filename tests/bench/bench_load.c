@@ -3,12 +3,14 @@
  *   bench_load [FILE] [RUNS]     (default /tmp/dragon.obj, 5 runs)
  *
  * The file is read once first so that it sits in the page cache. Each run
- * then loads it through mdc_mesh_read_file with a counting allocator; the
- * medians are printed in MB/s and faces/s, with the reader (file to
- * arrays) and the mesh build (welding, cleanup, adjacency) also timed on
- * their own, and a plain fgets + strtof loop as a reference point. Peak
- * memory is compared with what the result holds: the mesh's arrays for the
- * whole load, the positions and triangles for the reader alone.
+ * then loads it through mdc_mesh_read_file with the default allocator, as
+ * a caller who passes none gets it; the medians are printed in MB/s and
+ * faces/s, with the reader (file to arrays) and the mesh build (welding,
+ * cleanup, adjacency) also timed on their own, and a plain fgets + strtof
+ * loop as a reference point. One more run of each, with a counting
+ * allocator, gives peak memory, compared with what the result holds: the
+ * mesh's arrays for the whole load, the positions and triangles for the
+ * reader alone.
  *
  * Prepare the dragon with
  *   gzip -dc ../shared/data/meshes/dragon_vrip.obj.gz > /tmp/dragon.obj */
@@ -128,7 +130,7 @@ int main(int argc, char **argv)
     fclose(f);
     mb = (double)size / 1e6;
 
-    for (int r = 0; r < runs; ++r) {
+    for (int r = 0; r <= runs; ++r) {
         bench_counter c;
         mdc_allocator a = bench_allocator(&c);
         mdc_mesh *m = NULL;
@@ -136,7 +138,8 @@ int main(int argc, char **argv)
         double t0, t1, c0, c1;
         mdc_status st;
         MDC_MESH_PARAMS_INIT(&p);
-        p.allocator = &a;
+        /* runs 0 .. runs-1 are timed; the last one counts memory */
+        if (r == runs) p.allocator = &a;
         c0 = cpu_now();
         t0 = mdc__now();
         st = mdc_mesh_read_file(path, MDC_FORMAT_AUTO, &p, &m, &d);
@@ -146,15 +149,18 @@ int main(int argc, char **argv)
             fprintf(stderr, "bench_load: %s: %s\n", path, d.message);
             return 1;
         }
-        load[r] = t1 - t0;
-        load_cpu[r] = c1 - c0;
-        if (c.peak > peak_load) peak_load = c.peak;
-        mesh_bytes = c.bytes; /* what the finished mesh holds */
+        if (r < runs) {
+            load[r] = t1 - t0;
+            load_cpu[r] = c1 - c0;
+        } else {
+            peak_load = c.peak;
+            mesh_bytes = c.bytes; /* what the finished mesh holds */
+        }
         faces = mdc_mesh_input_face_count(m);
         verts = mdc_mesh_input_vertex_count(m);
         mdc_mesh_free(m);
     }
-    for (int r = 0; r < runs; ++r) {
+    for (int r = 0; r <= runs; ++r) {
         bench_counter c;
         mdc_allocator a = bench_allocator(&c);
         mdc__alloc al;
@@ -163,20 +169,22 @@ int main(int argc, char **argv)
         mdc_diag d;
         double t0, t1, t2;
         MDC_MESH_PARAMS_INIT(&p);
-        p.allocator = &a;
+        if (r == runs) p.allocator = &a;
         mdc__mesh_params_resolve(&p, &p, NULL);
-        mdc__alloc_init(&al, &a);
+        mdc__alloc_init(&al, r == runs ? &a : NULL);
         memset(&s, 0, sizeof s);
         t0 = mdc__now();
         if (mdc__read_file_soup(&al, &p, path, MDC_FORMAT_AUTO, &s, &d) != MDC_OK) return 1;
         mdc__soup_shrink(&al, &s);
         t1 = mdc__now();
-        if (c.peak > peak_read) peak_read = c.peak;
+        if (r == runs) peak_read = c.peak;
         soup_bytes = s.nv * 3 * sizeof(double) + s.nf * 3 * sizeof(uint32_t);
         if (mdc__mesh_build(&al, &p, s.pos, s.nv, s.tri, s.nf, s.format, &m, &d) != MDC_OK) return 1;
         t2 = mdc__now();
-        rd[r] = t1 - t0;
-        bld[r] = t2 - t1;
+        if (r < runs) {
+            rd[r] = t1 - t0;
+            bld[r] = t2 - t1;
+        }
         mdc_mesh_free(m);
     }
     for (int r = 0; r < runs; ++r) {
