@@ -194,7 +194,6 @@ static uint32_t ring_join(uint32_t *next, uint32_t a, uint32_t b)
     return b;
 }
 
-
 static uint64_t edge_key(const cstate *s, uint32_t e)
 {
     const double *a = s->P[s->E[e].v[0]].pos, *b = s->P[s->E[e].v[1]].pos;
