@@ -463,7 +463,6 @@ typedef struct trec {
     uint32_t stamp;    /* the sweep that reached it */
     uint32_t secstamp; /* step at which a loop walk used it */
     uint32_t front_at; /* sample at which it was reached */
-    uint8_t state;     /* 1 front, 2 swept */
     uint8_t nbelow;    /* vertices below the plane when last looked at */
     uint8_t valid;     /* three distinct vertices */
     uint8_t assigned;  /* d->tri_comp[t] != NONE, kept in step with it */
@@ -657,13 +656,9 @@ static int reach_neighbours(sstate *s, uint32_t t0, const double *n, uint32_t sa
                 s->visited_area += s->area[g];
                 if (!vec_push(s->al, &s->visited, g)) return 0;
                 s->tr[g].nbelow = (uint8_t)below;
-                if (below == 3) {
-                    s->tr[g].state = 2;
-                    if (!vec_push(s->al, &s->stack, g)) return 0;
-                } else {
-                    s->tr[g].state = 1;
-                    if (!vec_push(s->al, &s->nfront, g)) return 0;
-                }
+                /* wholly below: swept, and its neighbours looked at too;
+                 * else it joins the front */
+                if (!vec_push(s->al, below == 3 ? &s->stack : &s->nfront, g)) return 0;
             }
         }
     }
@@ -736,7 +731,6 @@ static int adopt(sstate *s, uint32_t g, uint32_t sample)
     if (s->tr[g].stamp == s->cur) return 1;
     s->tr[g].stamp = s->cur;
     s->tr[g].front_at = sample;
-    s->tr[g].state = 1;
     s->tr[g].nbelow = 1; /* it straddles the plane; its neighbours get a look next step */
     s->visited_area += s->area[g];
     return vec_push(s->al, &s->visited, g) && vec_push(s->al, &s->nfront, g);
@@ -1068,7 +1062,6 @@ static int sweep_branch(sstate *s, uint32_t b)
     plane_changed(s, p);
     s->tr[seedt].stamp = s->cur;
     s->tr[seedt].front_at = 0;
-    s->tr[seedt].state = 1;
     s->tr[seedt].nbelow = 0;
     s->visited_area = s->area[seedt];
     if (!vec_push(s->al, &s->front, seedt) || !vec_push(s->al, &s->visited, seedt)) return 0;
@@ -1137,8 +1130,7 @@ static int sweep_branch(sstate *s, uint32_t b)
             uint32_t tt = s->front.v[i];
             double dv[3];
             int below = classify(s, tt, n, dv);
-            if (below == 3) s->tr[tt].state = 2;
-            else if (!vec_push(s->al, &s->nfront, tt)) return 0;
+            if (below < 3 && !vec_push(s->al, &s->nfront, tt)) return 0;
             /* A neighbour can only have been left out while none of its
              * vertices was below; one of this triangle's going below is
              * what can change that, so only then look again. */
