@@ -105,6 +105,17 @@ typedef struct cellkey {
     int64_t c[3];
 } cellkey;
 
+/* The weld cell holding point p (cells of side 1/inv, from -2). */
+static void cell_of(const double *p, double inv, cellkey *k)
+{
+    for (int a = 0; a < 3; ++a) k->c[a] = (int64_t)floor((p[a] + 2.0) * inv);
+}
+
+static int cell_eq(const cellkey *a, const cellkey *b)
+{
+    return a->c[0] == b->c[0] && a->c[1] == b->c[1] && a->c[2] == b->c[2];
+}
+
 static uint64_t cell_hash(const cellkey *k)
 {
     uint64_t h = (uint64_t)k->c[0] * 0x9e3779b97f4a7c15ULL;
@@ -191,9 +202,8 @@ static int weld(const mdc__alloc *al, const double *q, size_t nv, const unsigned
                  * slot of a vertex further on now, so that its probe
                  * finds it there (only a used vertex: the others may lie
                  * anywhere, and their cells beyond the integers) */
-                const double *pa = q + 3 * (i + WELD_AHEAD);
                 cellkey ka;
-                for (int k = 0; k < 3; ++k) ka.c[k] = (int64_t)floor((pa[k] + 2.0) * inv);
+                cell_of(q + 3 * (i + WELD_AHEAD), inv, &ka);
                 MDC__PREFETCH(&slot[(size_t)cell_hash(&ka) & t.mask]);
             }
             if (!used[i]) continue;
@@ -212,14 +222,11 @@ static int weld(const mdc__alloc *al, const double *q, size_t nv, const unsigned
                         for (;;) {
                             uint64_t e = slot[sidx];
                             uint32_t r = (uint32_t)e;
-                            const double *pr;
-                            int same = 1;
+                            cellkey kr;
                             if (e == UINT64_MAX) break;
                             if ((e >> 32) == (hk >> 32)) {
-                                pr = q + 3 * (size_t)r;
-                                for (int a2 = 0; a2 < 3; ++a2)
-                                    if ((int64_t)floor((pr[a2] + 2.0) * inv) != k.c[a2]) same = 0;
-                                if (same) {
+                                cell_of(q + 3 * (size_t)r, inv, &kr);
+                                if (cell_eq(&kr, &k)) {
                                     for (uint32_t c = r; c != NONE; c = next[c]) {
                                         const double *pc = q + 3 * (size_t)c;
                                         double d0 = pc[0] - p[0], d1 = pc[1] - p[1], d2 = pc[2] - p[2];
@@ -243,16 +250,14 @@ static int weld(const mdc__alloc *al, const double *q, size_t nv, const unsigned
                 for (;;) {
                     uint64_t e = slot[sidx];
                     uint32_t r = (uint32_t)e;
-                    int same = 1;
+                    cellkey kr;
                     if (e == UINT64_MAX) {
                         slot[sidx] = (hk & 0xffffffff00000000ULL) | (uint32_t)i;
                         break;
                     }
                     if ((e >> 32) == (hk >> 32)) {
-                        const double *pr = q + 3 * (size_t)r;
-                        for (int a2 = 0; a2 < 3; ++a2)
-                            if ((int64_t)floor((pr[a2] + 2.0) * inv) != base.c[a2]) same = 0;
-                        if (same) {
+                        cell_of(q + 3 * (size_t)r, inv, &kr);
+                        if (cell_eq(&kr, &base)) {
                             uint32_t c = r;
                             while (next[c] != NONE) c = next[c];
                             next[c] = (uint32_t)i;
