@@ -456,24 +456,28 @@ typedef struct seg {
     double a[3], b[3];
 } seg;
 
-/* What the sweep keeps per triangle, in one record: the loops and the front
- * look at several of these fields for every triangle they meet, and one
- * record is one cache miss where separate arrays were six. */
+/* What the sweep keeps per triangle, in one 64-byte record on a cache line
+ * of its own: the front, the loops and the flood look at several of these
+ * fields for every triangle they meet, and at the triangle's vertices,
+ * edges and neighbours, which are copied here from the mesh so that one
+ * triangle is one cache miss where the mesh's arrays made it five or six. */
 typedef struct trec {
+    uint32_t v[3];     /* vertices, as m->tri */
+    uint32_t e[3];     /* edge k joins v[k] and v[k+1], as m->face_edge */
+    uint32_t nb[3];    /* the other triangle of edge k, NB_NONE when there is
+                          none, NB_MANY when edge_face must be read */
     uint32_t stamp;    /* the sweep that reached it */
     uint32_t secstamp; /* step at which a loop walk used it */
     uint32_t front_at; /* sample at which it was reached */
+    double area;
     uint8_t nbelow;    /* vertices below the plane when last looked at */
     uint8_t valid;     /* three distinct vertices */
     uint8_t assigned;  /* d->tri_comp[t] != NONE, kept in step with it */
 } trec;
 
-/* A vertex's signed distance to the plane, and the plane it belongs to. */
-typedef struct vcache {
-    double d;
-    uint32_t id;
-    uint32_t pad_;
-} vcache;
+#define NB_NONE UINT32_MAX
+#define NB_MANY (UINT32_MAX - 1) /* max_faces keeps triangle ids below it */
+#define TREC_ALIGN 64
 
 typedef struct sstate {
     mdc_decomp *d;
@@ -482,18 +486,19 @@ typedef struct sstate {
     const mdc__alloc *al;
     uint32_t cur;         /* stamp of the current sweep */
     uint32_t step;        /* stamp of the current step, for edge records */
-    trec *tr;             /* nf */
-    double *area;         /* nf */
-    vcache *vc;           /* nv: cached signed distances to the plane */
-    uint32_t plane_id;
+    trec *tr;             /* nf, aligned to TREC_ALIGN */
+    void *tr_mem;         /* what was allocated for tr */
     double pe[3];         /* the plane's point when it last turned */
     double shift;         /* how far it moved along its normal since */
     double *tnorm;        /* 3 nf: unit triangle normals */
     double *part_area;    /* per mesh part, normalized frame */
     /* edges shared by many triangles (only without cleanup): an edge's
      * triangles are reached once per step, and loop walks resume their
-     * scan of an edge's triangles where they left it */
-    uint32_t *reach_stamp; /* ne: step at which the edge was reached from */
+     * scan of an edge's triangles where they left it. (An edge of two
+     * triangles needs no stamp: a second look within one step comes from
+     * the other triangle, which is in the sweep then, and finds the first
+     * in the sweep too.) */
+    uint32_t *reach_stamp; /* ne, only when some edge is NB_MANY */
     uint32_t rstep;
     uint32_t *ecur, *ecur_step; /* ne each, only when some edge has 3+ triangles */
     seg *segs;            /* one loop in walking order */
@@ -573,39 +578,31 @@ static int push_sample(sstate *s, double t, double f, double f2, uint32_t h, dou
 }
 
 /* Signed distances of a triangle's vertices to the plane (normal n);
- * returns how many are strictly below it. A vertex's distance from the
- * plane as it was when it last turned is computed once (s->plane_id
- * changes whenever the plane turns): the triangles of the front share their
- * vertices about six times over, and a step along the normal only
- * subtracts the distance moved. */
+ * returns how many are strictly below it. The distance is taken from the
+ * plane as it was when it last turned, less the distance it moved along
+ * its normal since, so that it does not depend on how the plane's point
+ * was rounded at each step. It is computed afresh at every look: a cache
+ * of it per vertex (tried) cost a dependent load and a store on every
+ * look, for the few multiplications it saved. */
 static int classify(sstate *s, uint32_t t, const double *n, double *dv)
 {
+    const trec *r = &s->tr[t];
     int below = 0;
     for (int k = 0; k < 3; ++k) {
-        uint32_t v = s->m->tri[3 * (size_t)t + k];
-        vcache *c = &s->vc[v];
-        if (c->id != s->plane_id) {
-            const double *x = s->q + 3 * (size_t)v;
-            double dd[3] = {x[0] - s->pe[0], x[1] - s->pe[1], x[2] - s->pe[2]};
-            c->d = dot3(dd, n);
-            c->id = s->plane_id;
-        }
-        dv[k] = c->d - s->shift;
+        uint32_t v = r->v[k];
+        const double *x = s->q + 3 * (size_t)v;
+        double dd[3] = {x[0] - s->pe[0], x[1] - s->pe[1], x[2] - s->pe[2]};
+        dv[k] = dot3(dd, n) - s->shift;
         below += dv[k] < 0.0;
     }
     return below;
 }
 
-/* The plane turned, or was put through point p: every cached vertex
- * distance is stale. */
+/* The plane turned, or was put through point p. */
 static void plane_changed(sstate *s, const double *p)
 {
     memcpy(s->pe, p, sizeof s->pe);
     s->shift = 0.0;
-    if (++s->plane_id == 0) {
-        for (size_t v = 0; v < s->m->nv; ++v) s->vc[v].id = 0;
-        s->plane_id = 1;
-    }
 }
 
 /* Reaches the neighbours of triangle t across its edges: those with a
@@ -619,13 +616,23 @@ static int reach_neighbours(sstate *s, uint32_t t0, const double *n, uint32_t sa
     while (s->stack.n > 0) {
         uint32_t t = s->stack.v[--s->stack.n];
         for (int k = 0; k < 3; ++k) {
-            uint32_t e = m->face_edge[3 * (size_t)t + k];
-            /* what lies across an edge depends only on the plane, which
-             * holds still during a step: look once */
-            if (s->reach_stamp[e] == s->rstep) continue;
-            s->reach_stamp[e] = s->rstep;
-            for (uint32_t i = m->edge_face_off[e]; i < m->edge_face_off[e + 1]; ++i) {
-                uint32_t g = m->edge_face[i];
+            uint32_t one = s->tr[t].nb[k], i, end;
+            if (one == NB_NONE) continue;
+            if (one != NB_MANY) {
+                /* the edge's one other triangle */
+                i = 0;
+                end = 1;
+            } else {
+                uint32_t e = s->tr[t].e[k];
+                /* what lies across an edge depends only on the plane,
+                 * which holds still during a step: look once */
+                if (s->reach_stamp[e] == s->rstep) continue;
+                s->reach_stamp[e] = s->rstep;
+                i = m->edge_face_off[e];
+                end = m->edge_face_off[e + 1];
+            }
+            for (; i < end; ++i) {
+                uint32_t g = one != NB_MANY ? one : m->edge_face[i];
                 double dv[3];
                 int below;
                 if (g == t || s->tr[g].stamp == s->cur || s->tr[g].assigned || !s->tr[g].valid) continue;
@@ -653,7 +660,7 @@ static int reach_neighbours(sstate *s, uint32_t t0, const double *n, uint32_t sa
                 }
                 s->tr[g].stamp = s->cur;
                 s->tr[g].front_at = sample;
-                s->visited_area += s->area[g];
+                s->visited_area += s->tr[g].area;
                 if (!vec_push(s->al, &s->visited, g)) return 0;
                 s->tr[g].nbelow = (uint8_t)below;
                 /* wholly below: swept, and its neighbours looked at too;
@@ -675,33 +682,41 @@ typedef struct section {
 } section;
 
 /* Where the plane crosses triangle t: 0 when it does not straddle it;
- * otherwise the two crossed edges and their crossing points. */
-static int tri_cut(sstate *s, uint32_t t, const double *n, uint32_t e[2],
-                   double pt[2][3])
+ * otherwise the two crossed edges (0, 1 or 2 within t) and their crossing
+ * points. */
+static int tri_cut(sstate *s, uint32_t t, const double *n, int e[2], double pt[2][3])
 {
-    const mdc_mesh *m = s->m;
+    const trec *r = &s->tr[t];
     double dv[3];
     int below = classify(s, t, n, dv), nce = 0;
     if (below == 0 || below == 3) return 0;
     for (int k = 0; k < 3 && nce < 2; ++k) {
         int k2 = (k + 1) % 3;
         if ((dv[k] < 0.0) != (dv[k2] < 0.0)) {
-            const double *x = s->q + 3 * (size_t)m->tri[3 * (size_t)t + k];
-            const double *y = s->q + 3 * (size_t)m->tri[3 * (size_t)t + k2];
+            const double *x = s->q + 3 * (size_t)r->v[k];
+            const double *y = s->q + 3 * (size_t)r->v[k2];
             double w = dv[k] / (dv[k] - dv[k2]);
             for (int c = 0; c < 3; ++c) pt[nce][c] = x[c] + (y[c] - x[c]) * w;
-            e[nce++] = m->face_edge[3 * (size_t)t + k];
+            e[nce++] = k;
         }
     }
     return nce == 2;
 }
 
-/* The unassigned triangle on the other side of edge e that no loop has
- * used in this step, or NONE. */
-static uint32_t across(sstate *s, uint32_t t, uint32_t e)
+/* The unassigned triangle on the other side of t's edge k that no loop
+ * has used in this step, or NONE. */
+static uint32_t across(sstate *s, uint32_t t, int k)
 {
     const mdc_mesh *m = s->m;
-    uint32_t i = m->edge_face_off[e], end = m->edge_face_off[e + 1];
+    uint32_t one = s->tr[t].nb[k], e, i, end;
+    if (one == NB_NONE) return NONE;
+    if (one != NB_MANY) {
+        const trec *r = &s->tr[one];
+        return !r->assigned && r->valid && r->secstamp != s->step ? one : NONE;
+    }
+    e = s->tr[t].e[k];
+    i = m->edge_face_off[e];
+    end = m->edge_face_off[e + 1];
     /* Of a shared edge's triangles, those passed over so far in this step
      * stay passed over (used by a loop, assigned, or the one walked from,
      * which a loop has used): resume after them. */
@@ -721,7 +736,7 @@ static uint32_t across(sstate *s, uint32_t t, uint32_t e)
 
 static int edge_of(const sstate *s, uint32_t t, uint32_t e)
 {
-    const uint32_t *fe = s->m->face_edge + 3 * (size_t)t;
+    const uint32_t *fe = s->tr[t].e;
     return fe[0] == e || fe[1] == e || fe[2] == e;
 }
 
@@ -732,29 +747,29 @@ static int adopt(sstate *s, uint32_t g, uint32_t sample)
     s->tr[g].stamp = s->cur;
     s->tr[g].front_at = sample;
     s->tr[g].nbelow = 1; /* it straddles the plane; its neighbours get a look next step */
-    s->visited_area += s->area[g];
+    s->visited_area += s->tr[g].area;
     return vec_push(s->al, &s->visited, g) && vec_push(s->al, &s->nfront, g);
 }
 
-/* Walks from triangle `from` through edge `via` while the plane keeps
+/* Walks from triangle `from` through its edge `via` (0, 1 or 2) while the plane keeps
  * crossing unassigned triangles, appending segments (forward) or
  * collecting them for prepending (backward). Returns 1 when the walk came
  * back to `start` (a closed loop), 0 when it ended open, -1 on no memory. */
-static int walk(sstate *s, uint32_t start, uint32_t from, uint32_t via, const double *via_pt,
+static int walk(sstate *s, uint32_t start, uint32_t from, int via, const double *via_pt,
                 const double *n, uint32_t sample, int forward)
 {
     double cur_pt[3];
     memcpy(cur_pt, via_pt, sizeof cur_pt);
     for (;;) {
-        uint32_t g = across(s, from, via), ge[2];
+        uint32_t g = across(s, from, via), via_e = s->tr[from].e[via];
+        int ge[2], k;
         double gp[2][3];
         seg *sg;
-        int k;
-        if (g == NONE) return from != start && edge_of(s, start, via) ? 1 : 0;
+        if (g == NONE) return from != start && edge_of(s, start, via_e) ? 1 : 0;
         s->tr[g].secstamp = s->step;
         if (!tri_cut(s, g, n, ge, gp)) return 0; /* cannot happen: g holds the crossed edge */
         if (!adopt(s, g, sample)) return -1;
-        k = ge[0] == via ? 1 : 0;
+        k = s->tr[g].e[ge[0]] == via_e ? 1 : 0;
         if (!grow(s->al, (void **)&s->segs, &s->cseg, s->nseg + 1, sizeof(seg))) return -1;
         sg = &s->segs[s->nseg++];
         sg->tri = g;
@@ -805,7 +820,8 @@ static int cross_section(sstate *s, const double *p, const double *n, mdc_sweep_
         s->step = 1;
     }
     for (size_t i = 0; i < nstart; ++i) {
-        uint32_t t0 = s->front.v[i], e0[2];
+        uint32_t t0 = s->front.v[i];
+        int e0[2];
         double p0[2][3], len = 0.0, area2[3] = {0, 0, 0}, nsum[3] = {0, 0, 0}, cen[3] = {0, 0, 0};
         size_t nfwd, no;
         int closed;
@@ -836,20 +852,28 @@ static int cross_section(sstate *s, const double *p, const double *n, mdc_sweep_
         }
         (void)nfwd;
         no = s->nseg;
-        for (size_t k = 0; k < no; ++k) {
-            const seg *sg = &s->segs[k];
-            double dd[3] = {sg->b[0] - sg->a[0], sg->b[1] - sg->a[1], sg->b[2] - sg->a[2]};
-            double l = norm3(dd), c3[3];
-            len += l;
-            for (int c = 0; c < 3; ++c) cen[c] += l * 0.5 * (sg->a[c] + sg->b[c]);
-            cross3(sg->a, sg->b, c3);
-            for (int c = 0; c < 3; ++c) area2[c] += c3[c];
-            if (k + 1 < no || (closed && no > 1)) {
-                double n1[3], n2[3], x[3];
-                seg_normal(s, sg, n, n1);
-                seg_normal(s, &s->segs[(k + 1) % no], n, n2);
-                cross3(n1, n2, x);
-                for (int c = 0; c < 3; ++c) nsum[c] += x[c];
+        {
+            /* each segment's normal serves twice: with the one before it
+             * and with the one after */
+            double n1[3], n2[3], nfirst[3];
+            seg_normal(s, &s->segs[0], n, n1);
+            memcpy(nfirst, n1, sizeof nfirst);
+            for (size_t k = 0; k < no; ++k) {
+                const seg *sg = &s->segs[k];
+                double dd[3] = {sg->b[0] - sg->a[0], sg->b[1] - sg->a[1], sg->b[2] - sg->a[2]};
+                double l = norm3(dd), c3[3];
+                len += l;
+                for (int c = 0; c < 3; ++c) cen[c] += l * 0.5 * (sg->a[c] + sg->b[c]);
+                cross3(sg->a, sg->b, c3);
+                for (int c = 0; c < 3; ++c) area2[c] += c3[c];
+                if (k + 1 < no || (closed && no > 1)) {
+                    double x[3];
+                    if (k + 1 < no) seg_normal(s, &s->segs[k + 1], n, n2);
+                    else memcpy(n2, nfirst, sizeof n2);
+                    cross3(n1, n2, x);
+                    for (int c = 0; c < 3; ++c) nsum[c] += x[c];
+                    memcpy(n1, n2, sizeof n1);
+                }
             }
         }
         if (!closed) {
@@ -1063,7 +1087,7 @@ static int sweep_branch(sstate *s, uint32_t b)
     s->tr[seedt].stamp = s->cur;
     s->tr[seedt].front_at = 0;
     s->tr[seedt].nbelow = 0;
-    s->visited_area = s->area[seedt];
+    s->visited_area = s->tr[seedt].area;
     if (!vec_push(s->al, &s->front, seedt) || !vec_push(s->al, &s->visited, seedt)) return 0;
     budget = 4.0 * br->weight[b] + 1e-300;
     s->flood_cap = 5.0 * budget; /* what the stop rule's area bound allows at least */
@@ -1097,7 +1121,7 @@ static int sweep_branch(sstate *s, uint32_t b)
              * touches its centre and so stays in the front, does. */
             {
                 double fa = 0.0, fl;
-                for (size_t i = 0; i < s->front.n; ++i) fa += s->area[s->front.v[i]];
+                for (size_t i = 0; i < s->front.n; ++i) fa += s->tr[s->front.v[i]].area;
                 fl = br->length[b] * fa / (FRONT_WORK * part_area);
                 if (fl > floor_step) floor_step = fl;
             }
@@ -1122,7 +1146,7 @@ static int sweep_branch(sstate *s, uint32_t b)
         /* 2. the front moves: wholly-below triangles are swept, their and
          * the front's unassigned neighbours with a vertex below join */
         if (++s->rstep == 0) {
-            memset(s->reach_stamp, 0, m->ne * sizeof(uint32_t));
+            if (s->reach_stamp) memset(s->reach_stamp, 0, m->ne * sizeof(uint32_t));
             s->rstep = 1;
         }
         s->nfront.n = 0;
@@ -1239,7 +1263,7 @@ static int extract(sstate *s, uint32_t b, double *scratch_d, uint32_t *cuts, uin
         if (nc == 0) break;
         for (size_t i = 0; i < s->visited.n; ++i) {
             uint32_t tt = s->visited.v[i];
-            if (!s->tr[tt].assigned && s->tr[tt].front_at <= cuts[0]) area += s->area[tt];
+            if (!s->tr[tt].assigned && s->tr[tt].front_at <= cuts[0]) area += s->tr[tt].area;
         }
         if (cp.min_cut > 0 && area > 0.5 * s->part_area[d->br.part[b]]) {
             /* looking past the small piece found no limb, only most of
@@ -1317,10 +1341,10 @@ static int save_samples(sstate *s, const uint32_t *crit)
 static void sstate_free(sstate *s)
 {
     const mdc__alloc *al = s->al;
-    void *a[] = {s->tr, s->area,
+    void *a[] = {s->tr_mem,
                  s->segs, s->front.v, s->nfront.v, s->stack.v, s->visited.v, s->st,
                  s->sf, s->sf2, s->sg, s->sp, s->sn, s->sfs, s->sh, s->comp_branch, s->comp_t0,
-                 s->comp_t1, s->comp_plane, s->limb, s->fork_at, s->fork_size, s->vc, s->tnorm, s->part_area,
+                 s->comp_t1, s->comp_plane, s->limb, s->fork_at, s->fork_size, s->tnorm, s->part_area,
                  s->reach_stamp, s->ecur, s->ecur_step};
     for (size_t i = 0; i < sizeof a / sizeof a[0]; ++i) mdc__free(al, a[i]);
     mdc__buf_free(al, &s->all);
@@ -1342,33 +1366,46 @@ mdc_status mdc__sweep_all(mdc_decomp *d, const mdc__progress *prog, mdc_diag *di
     s.q = d->q;
     s.al = al;
     d->tri_comp = (uint32_t *)mdc__malloc_array(al, m->nf ? m->nf : 1, sizeof(uint32_t));
-    s.tr = (trec *)mdc__calloc_array(al, m->nf ? m->nf : 1, sizeof(trec));
-    s.area = (double *)mdc__malloc_array(al, m->nf ? m->nf : 1, sizeof(double));
+    s.tr_mem = mdc__calloc_array(al, (m->nf ? m->nf : 1) + 1, sizeof(trec));
+    s.tr = s.tr_mem ? (trec *)(((uintptr_t)s.tr_mem + TREC_ALIGN - 1) & ~(uintptr_t)(TREC_ALIGN - 1)) : NULL;
     s.limb = (double *)mdc__calloc_array(al, d->skel.nn ? d->skel.nn : 1, sizeof(double));
-    s.vc = (vcache *)mdc__calloc_array(al, m->nv ? m->nv : 1, sizeof(vcache));
     s.tnorm = (double *)mdc__malloc_array(al, m->nf ? m->nf : 1, 3 * sizeof(double));
     s.part_area = (double *)mdc__calloc_array(al, m->nparts ? m->nparts : 1, sizeof(double));
-    s.reach_stamp = (uint32_t *)mdc__calloc_array(al, m->ne ? m->ne : 1, sizeof(uint32_t));
     if (m->stats.nonmanifold_edges > 0) {
         s.ecur = (uint32_t *)mdc__malloc_array(al, m->ne, sizeof(uint32_t));
         s.ecur_step = (uint32_t *)mdc__calloc_array(al, m->ne, sizeof(uint32_t));
         if (!s.ecur || !s.ecur_step) goto done;
     }
     d->sw.sample_off = (uint32_t *)mdc__calloc_array(al, d->br.nb + 1, sizeof(uint32_t));
-    if (!d->tri_comp || !s.tr || !s.area || !s.limb || !s.vc || !s.tnorm || !s.part_area || !s.reach_stamp || !d->sw.sample_off)
+    if (!d->tri_comp || !s.tr || !s.limb || !s.tnorm || !s.part_area || !d->sw.sample_off)
         goto done;
     memset(d->tri_comp, 0xff, (m->nf ? m->nf : 1) * sizeof(uint32_t));
     for (size_t t = 0; t < m->nf; ++t) {
         const uint32_t *tv = m->tri + 3 * t;
-        s.tr[t].valid = (uint8_t)(tv[0] != tv[1] && tv[1] != tv[2] && tv[0] != tv[2]);
-        s.area[t] = tri_area(d->q, tv);
-        s.part_area[m->face_part[t]] += s.area[t];
+        trec *r = &s.tr[t];
+        r->valid = (uint8_t)(tv[0] != tv[1] && tv[1] != tv[2] && tv[0] != tv[2]);
+        r->area = tri_area(d->q, tv);
+        s.part_area[m->face_part[t]] += r->area;
         tri_normal(d->q, tv, s.tnorm + 3 * t);
+        for (int k = 0; k < 3; ++k) {
+            uint32_t e = m->face_edge[3 * t + k], i = m->edge_face_off[e], end = m->edge_face_off[e + 1];
+            r->v[k] = tv[k];
+            r->e[k] = e;
+            r->nb[k] = NB_NONE;
+            /* an edge of two triangles, one of them t: the other */
+            if (end - i == 2 && (m->edge_face[i] == t) != (m->edge_face[i + 1] == t))
+                r->nb[k] = m->edge_face[i] == t ? m->edge_face[i + 1] : m->edge_face[i];
+            else if (end - i >= 2)
+                r->nb[k] = NB_MANY;
+            if (r->nb[k] == NB_MANY && !s.reach_stamp) {
+                s.reach_stamp = (uint32_t *)mdc__calloc_array(al, m->ne, sizeof(uint32_t));
+                if (!s.reach_stamp) goto done;
+            }
+        }
     }
     s.median_edge = median_edge_length(al, m, d->q);
     if (s.median_edge < 0.0) goto done;
     s.step = 0;
-    s.plane_id = 1;
 
     for (size_t b = 0; b < d->br.nb; ++b) {
         if (mdc__report(prog, MDC_STAGE_SWEEP, d->br.nb ? (double)b / (double)d->br.nb : 1.0)) {
