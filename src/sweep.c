@@ -605,6 +605,16 @@ static void plane_changed(sstate *s, const double *p)
     s->shift = 0.0;
 }
 
+/* A triangle that joins the sweep has its neighbours looked at when one
+ * of its vertices goes below the plane, a few steps on: fetch their
+ * records now, while there is other work to do. */
+static void fetch_neighbours(const sstate *s, uint32_t g)
+{
+    const trec *r = &s->tr[g];
+    for (int k = 0; k < 3; ++k)
+        if (r->nb[k] < NB_MANY) MDC__PREFETCH(&s->tr[r->nb[k]]);
+}
+
 /* Reaches the neighbours of triangle t across its edges: those with a
  * vertex below the plane join the front, or the swept region when wholly
  * below (and then their neighbours are looked at too). */
@@ -663,6 +673,7 @@ static int reach_neighbours(sstate *s, uint32_t t0, const double *n, uint32_t sa
                 s->visited_area += s->tr[g].area;
                 if (!vec_push(s->al, &s->visited, g)) return 0;
                 s->tr[g].nbelow = (uint8_t)below;
+                fetch_neighbours(s, g);
                 /* wholly below: swept, and its neighbours looked at too;
                  * else it joins the front */
                 if (!vec_push(s->al, below == 3 ? &s->stack : &s->nfront, g)) return 0;
@@ -748,6 +759,7 @@ static int adopt(sstate *s, uint32_t g, uint32_t sample)
     s->tr[g].front_at = sample;
     s->tr[g].nbelow = 1; /* it straddles the plane; its neighbours get a look next step */
     s->visited_area += s->tr[g].area;
+    fetch_neighbours(s, g);
     return vec_push(s->al, &s->visited, g) && vec_push(s->al, &s->nfront, g);
 }
 
@@ -773,6 +785,7 @@ static int walk(sstate *s, uint32_t start, uint32_t from, int via, const double 
         if (!grow(s->al, (void **)&s->segs, &s->cseg, s->nseg + 1, sizeof(seg))) return -1;
         sg = &s->segs[s->nseg++];
         sg->tri = g;
+        MDC__PREFETCH(s->tnorm + 3 * (size_t)g); /* for seg_normal */
         if (forward) {
             memcpy(sg->a, cur_pt, sizeof sg->a);
             memcpy(sg->b, gp[k], sizeof sg->b);
