@@ -590,6 +590,14 @@ static long contract_edge(cstate *s, uint32_t e0)
         v = b;
     }
 
+    /* the triangles of both slots, for steps 2 to 4: ask for all of them
+     * at once rather than one loop at a time */
+    {
+        const uint32_t *pu = s->pool + s->V[u].cbeg, *pv = s->pool + s->V[v].cbeg;
+        for (uint32_t i = 0; i < s->V[u].ccnt; ++i) PREFETCH(&s->T[pu[i] / 3]);
+        for (uint32_t i = 0; i < s->V[v].ccnt; ++i) PREFETCH(&s->T[pv[i] / 3]);
+    }
+
     /* 1. virtual edges: a frozen endpoint stays, the mesh goes on with w */
     if (s->V[u].node != NONE) {
         uint32_t nd = s->V[u].node;
