@@ -590,12 +590,21 @@ static long contract_edge(cstate *s, uint32_t e0)
         v = b;
     }
 
-    /* the triangles of both slots, for steps 2 to 4: ask for all of them
-     * at once rather than one loop at a time */
-    {
-        const uint32_t *pu = s->pool + s->V[u].cbeg, *pv = s->pool + s->V[v].cbeg;
-        for (uint32_t i = 0; i < s->V[u].ccnt; ++i) PREFETCH(&s->T[pu[i] / 3]);
-        for (uint32_t i = 0; i < s->V[v].ccnt; ++i) PREFETCH(&s->T[pv[i] / 3]);
+    /* the edges and neighbours of both slots, for steps 2 to 4: ask for
+     * all of them at once rather than one loop at a time (the main loop
+     * asked for the triangle records one contraction ago) */
+    for (int j = 0; j < 2; ++j) {
+        const vrec *r = &s->V[j ? v : u];
+        const uint32_t *pc = s->pool + r->cbeg;
+        for (uint32_t i = 0; i < r->ccnt; ++i) {
+            uint32_t c = pc[i], t = c / 3, k = c - 3 * t;
+            uint32_t k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
+            const ctri *T = &s->T[t];
+            PREFETCH(&s->E[T->e[k]]);
+            PREFETCH(&s->E[T->e[k2]]);
+            PREFETCH(&s->P[T->v[k1]]);
+            PREFETCH(&s->P[T->v[k2]]);
+        }
     }
 
     /* 1. virtual edges: a frozen endpoint stays, the mesh goes on with w */
@@ -1190,6 +1199,16 @@ mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *
         }
         died = contract_edge(&s, e0);
         if (died < 0) goto fail;
+        if (s.q.size > 0) {
+            /* and the triangle records of the next edge, whose corner
+             * blocks were asked for above */
+            const cedge *nx = &s.E[(uint32_t)s.q.key[0]];
+            for (int j = 0; j < 2; ++j) {
+                const vrec *a = &s.V[nx->v[j]];
+                const uint32_t *pc = s.pool + a->cbeg;
+                for (uint32_t i = 0; i < a->ccnt; ++i) PREFETCH(&s.T[pc[i] / 3]);
+            }
+        }
         done += (size_t)died;
         ++contractions;
         if (contractions >= next_report) {
