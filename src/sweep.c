@@ -449,6 +449,8 @@ size_t mdc__critical_points(const mdc__crit_params *cp, const double *t, const d
 
 /* ---- the sweep ----------------------------------------------------------- */
 
+#define VISIT_TAKEN UINT32_MAX
+
 /* One piece of a cross-section loop: the plane's crossing of a triangle,
  * from where the walk entered it to where it left. */
 typedef struct seg {
@@ -503,7 +505,15 @@ typedef struct sstate {
     uint32_t *ecur, *ecur_step; /* ne each, only when some edge has 3+ triangles */
     seg *segs;            /* one loop in walking order */
     size_t nseg, cseg;
-    vec32 front, nfront, stack, visited;
+    vec32 front, nfront, stack;
+    /* what the current sweep reached, in order, with what extract() needs
+     * of each triangle so that it reads this array and not the records */
+    struct visit {
+        uint32_t tri;
+        uint32_t front_at; /* as in the record; VISIT_TAKEN once assigned */
+        double area;
+    } *vis;
+    size_t nvis, cvis;
     double visited_area;  /* surface the current sweep has reached */
     double flood_cap;     /* the flood of wholly-below triangles stops here */
     double near_c[3];     /* centre of the last cross-section */
@@ -539,6 +549,21 @@ static int grow(const mdc__alloc *al, void **p, size_t *cap, size_t need, size_t
     if (!q) return 0;
     *p = q;
     *cap = nc;
+    return 1;
+}
+
+/* Triangle g joins the current sweep at `sample`. */
+static int visit(sstate *s, uint32_t g, uint32_t sample)
+{
+    trec *r = &s->tr[g];
+    if (!grow(s->al, (void **)&s->vis, &s->cvis, s->nvis + 1, sizeof *s->vis)) return 0;
+    r->stamp = s->cur;
+    r->front_at = sample;
+    s->vis[s->nvis].tri = g;
+    s->vis[s->nvis].front_at = sample;
+    s->vis[s->nvis].area = r->area;
+    s->nvis++;
+    s->visited_area += r->area;
     return 1;
 }
 
@@ -668,10 +693,7 @@ static int reach_neighbours(sstate *s, uint32_t t0, const double *n, uint32_t sa
                     }
                     if (best > s->near_r2) continue;
                 }
-                s->tr[g].stamp = s->cur;
-                s->tr[g].front_at = sample;
-                s->visited_area += s->tr[g].area;
-                if (!vec_push(s->al, &s->visited, g)) return 0;
+                if (!visit(s, g, sample)) return 0;
                 s->tr[g].nbelow = (uint8_t)below;
                 fetch_neighbours(s, g);
                 /* wholly below: swept, and its neighbours looked at too;
@@ -755,12 +777,10 @@ static int edge_of(const sstate *s, uint32_t t, uint32_t e)
 static int adopt(sstate *s, uint32_t g, uint32_t sample)
 {
     if (s->tr[g].stamp == s->cur) return 1;
-    s->tr[g].stamp = s->cur;
-    s->tr[g].front_at = sample;
+    if (!visit(s, g, sample)) return 0;
     s->tr[g].nbelow = 1; /* it straddles the plane; its neighbours get a look next step */
-    s->visited_area += s->tr[g].area;
     fetch_neighbours(s, g);
-    return vec_push(s->al, &s->visited, g) && vec_push(s->al, &s->nfront, g);
+    return vec_push(s->al, &s->nfront, g);
 }
 
 /* Walks from triangle `from` through its edge `via` (0, 1 or 2) while the plane keeps
@@ -1043,7 +1063,7 @@ static int sweep_branch(sstate *s, uint32_t b)
 
     s->ns = 0;
     s->front.n = 0;
-    s->visited.n = 0;
+    s->nvis = 0;
     s->visited_area = 0.0;
     s->cur++;
 
@@ -1097,11 +1117,9 @@ static int sweep_branch(sstate *s, uint32_t b)
     /* the plane starts at the seed's lowest vertex */
     for (int c = 0; c < 3; ++c) p[c] = lp[c] + seed_d * n[c];
     plane_changed(s, p);
-    s->tr[seedt].stamp = s->cur;
-    s->tr[seedt].front_at = 0;
+    if (!visit(s, seedt, 0)) return 0;
     s->tr[seedt].nbelow = 0;
-    s->visited_area = s->tr[seedt].area;
-    if (!vec_push(s->al, &s->front, seedt) || !vec_push(s->al, &s->visited, seedt)) return 0;
+    if (!vec_push(s->al, &s->front, seedt)) return 0;
     budget = 4.0 * br->weight[b] + 1e-300;
     s->flood_cap = 5.0 * budget; /* what the stop rule's area bound allows at least */
     /* no bound until the first cross-section: the cap's first step may
@@ -1274,10 +1292,10 @@ static int extract(sstate *s, uint32_t b, double *scratch_d, uint32_t *cuts, uin
         nc = mdc__critical_points(&cp, s->st, s->sf, s->sf2, s->sh, s->sg, s->ns, s->fork_at, s->fork_size,
                                   s->nfork, s->sfs, cuts, kinds, &entered, scratch_d);
         if (nc == 0) break;
-        for (size_t i = 0; i < s->visited.n; ++i) {
-            uint32_t tt = s->visited.v[i];
-            if (!s->tr[tt].assigned && s->tr[tt].front_at <= cuts[0]) area += s->tr[tt].area;
-        }
+        /* (no triangle the sweep reached is assigned before the loop
+         * below) */
+        for (size_t i = 0; i < s->nvis; ++i)
+            if (s->vis[i].front_at <= cuts[0]) area += s->vis[i].area;
         if (cp.min_cut > 0 && area > 0.5 * s->part_area[d->br.part[b]]) {
             /* looking past the small piece found no limb, only most of
              * the part: the small piece was where this branch's part
@@ -1297,14 +1315,14 @@ static int extract(sstate *s, uint32_t b, double *scratch_d, uint32_t *cuts, uin
     for (size_t j = 0; j < nc; ++j) {
         uint32_t c = cuts[j], id = (uint32_t)s->ncomp;
         size_t count = 0;
-        for (size_t i = 0; i < s->visited.n; ++i) {
-            uint32_t tt = s->visited.v[i];
-            if (!s->tr[tt].assigned && s->tr[tt].front_at <= c) {
+        for (size_t i = 0; i < s->nvis; ++i)
+            if (s->vis[i].front_at <= c) {
+                uint32_t tt = s->vis[i].tri;
                 d->tri_comp[tt] = id;
                 s->tr[tt].assigned = 1;
+                s->vis[i].front_at = VISIT_TAKEN;
                 ++count;
             }
-        }
         if (count == 0) continue;
         if (!add_component(s, b, s->st[prev], s->st[c], c)) return 0;
         prev = c;
@@ -1355,7 +1373,7 @@ static void sstate_free(sstate *s)
 {
     const mdc__alloc *al = s->al;
     void *a[] = {s->tr_mem,
-                 s->segs, s->front.v, s->nfront.v, s->stack.v, s->visited.v, s->st,
+                 s->segs, s->front.v, s->nfront.v, s->stack.v, s->vis, s->st,
                  s->sf, s->sf2, s->sg, s->sp, s->sn, s->sfs, s->sh, s->comp_branch, s->comp_t0,
                  s->comp_t1, s->comp_plane, s->limb, s->fork_at, s->fork_size, s->tnorm, s->part_area,
                  s->reach_stamp, s->ecur, s->ecur_step};
