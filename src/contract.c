@@ -602,6 +602,7 @@ static long contract_edge(cstate *s, uint32_t e0)
             const ctri *T = &s->T[t];
             PREFETCH(&s->E[T->e[k]]);
             PREFETCH(&s->E[T->e[k2]]);
+            if (j) PREFETCH(&s->E[T->e[k1]]); /* step 4 looks at all three */
             PREFETCH(&s->P[T->v[k1]]);
             PREFETCH(&s->P[T->v[k2]]);
         }
@@ -660,6 +661,17 @@ static long contract_edge(cstate *s, uint32_t e0)
                 else E->v[1] = u;
                 s->P[x].mark = e;
             }
+        }
+    }
+
+    /* the triangle records of the edge most likely next, whose corner
+     * blocks the main loop asked for before this contraction began */
+    if (s->q.size > 0) {
+        const cedge *nx = &s->E[(uint32_t)s->q.key[0]];
+        for (int j = 0; j < 2; ++j) {
+            const vrec *r = &s->V[nx->v[j]];
+            const uint32_t *pc = s->pool + r->cbeg;
+            for (uint32_t i = 0; i < r->ccnt; ++i) PREFETCH(&s->T[pc[i] / 3]);
         }
     }
 
@@ -1199,16 +1211,6 @@ mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *
         }
         died = contract_edge(&s, e0);
         if (died < 0) goto fail;
-        if (s.q.size > 0) {
-            /* and the triangle records of the next edge, whose corner
-             * blocks were asked for above */
-            const cedge *nx = &s.E[(uint32_t)s.q.key[0]];
-            for (int j = 0; j < 2; ++j) {
-                const vrec *a = &s.V[nx->v[j]];
-                const uint32_t *pc = s.pool + a->cbeg;
-                for (uint32_t i = 0; i < a->ccnt; ++i) PREFETCH(&s.T[pc[i] / 3]);
-            }
-        }
         done += (size_t)died;
         ++contractions;
         if (contractions >= next_report) {
