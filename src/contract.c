@@ -598,13 +598,12 @@ static long contract_edge(cstate *s, uint32_t e0)
         const uint32_t *pc = s->pool + r->cbeg;
         for (uint32_t i = 0; i < r->ccnt; ++i) {
             uint32_t c = pc[i], t = c / 3, k = c - 3 * t;
-            uint32_t k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
+            uint32_t k1 = k == 2 ? 0 : k + 1;
             const ctri *T = &s->T[t];
+            /* round a closed fan every spoke is some triangle's e[k] */
             PREFETCH(&s->E[T->e[k]]);
-            PREFETCH(&s->E[T->e[k2]]);
             if (j) PREFETCH(&s->E[T->e[k1]]); /* step 4 looks at all three */
             PREFETCH(&s->P[T->v[k1]]);
-            PREFETCH(&s->P[T->v[k2]]);
         }
     }
 
