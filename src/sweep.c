@@ -773,6 +773,15 @@ static int edge_of(const sstate *s, uint32_t t, uint32_t e)
     return fe[0] == e || fe[1] == e || fe[2] == e;
 }
 
+/* The positions of a front triangle's vertices, asked for a few
+ * triangles before the pass over the front gets to it. */
+#define FRONT_AHEAD 8
+static void fetch_vertices(const sstate *s, uint32_t t)
+{
+    const trec *r = &s->tr[t];
+    for (int k = 0; k < 3; ++k) MDC__PREFETCH(s->q + 3 * (size_t)r->v[k]);
+}
+
 /* A triangle a loop walked into joins the sweep if it was not in it. */
 static int adopt(sstate *s, uint32_t g, uint32_t sample)
 {
@@ -1158,9 +1167,12 @@ static int sweep_branch(sstate *s, uint32_t b)
             }
             for (size_t i = 0; i < s->front.n; ++i) {
                 double dv[3];
+                if (i + FRONT_AHEAD < s->front.n) fetch_vertices(s, s->front.v[i + FRONT_AHEAD]);
                 classify(s, s->front.v[i], n, dv);
-                for (int k = 0; k < 3; ++k)
-                    if (dv[k] > floor_step && dv[k] < delta) delta = dv[k];
+                for (int k = 0; k < 3; ++k) {
+                    double c = dv[k] > floor_step ? dv[k] : DBL_MAX;
+                    delta = c < delta ? c : delta;
+                }
             }
             if (delta == DBL_MAX) delta = floor_step;
             /* just past that vertex, not through it: a vertex on the plane
