@@ -135,10 +135,11 @@ typedef struct cstate {
     size_t nv, nf, ne;
     size_t bytes, peak;
 
-    vhot *P;
+    vhot *P;          /* P and T on 64-byte lines: see track_alloc_lines */
     vrec *V;
     cedge *E;
     ctri *T;
+    void *P_mem, *T_mem;
     uint32_t *pool;   /* corner arena */
     size_t pool_size, pool_cap;
     equeue q;
@@ -163,6 +164,23 @@ static void *track_alloc(cstate *s, size_t count, size_t size)
         if (s->bytes > s->peak) s->peak = s->bytes;
     }
     return p;
+}
+
+/* A tracked array whose first element starts a cache line, so that
+ * 32-byte records never straddle two (the C library puts large blocks 16
+ * bytes past a page boundary). *mem gets what is to be freed. */
+#define LINE 64
+static void *track_alloc_lines(cstate *s, size_t count, size_t size, void **mem)
+{
+    size_t n = count ? count : 1;
+    void *p;
+    if (n > (SIZE_MAX - LINE) / size) return NULL;
+    p = mdc__malloc(s->al, n * size + LINE);
+    *mem = p;
+    if (!p) return NULL;
+    s->bytes += n * size + LINE;
+    if (s->bytes > s->peak) s->peak = s->bytes;
+    return (void *)(((uintptr_t)p + LINE - 1) & ~(uintptr_t)(LINE - 1));
 }
 
 /* Grows a tracked array from *cap to at least need elements (1.5x). */
@@ -493,10 +511,10 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
     s->nv = nv;
     s->nf = nf;
     s->ne = ne;
-    s->P = (vhot *)track_alloc(s, nv, sizeof(vhot));
+    s->P = (vhot *)track_alloc_lines(s, nv, sizeof(vhot), &s->P_mem);
     s->V = (vrec *)track_alloc(s, nv, sizeof(vrec));
     s->E = (cedge *)track_alloc(s, ne, sizeof(cedge));
-    s->T = (ctri *)track_alloc(s, nf, sizeof(ctri));
+    s->T = (ctri *)track_alloc_lines(s, nf, sizeof(ctri), &s->T_mem);
     if (!s->P || !s->V || !s->E || !s->T) return 0;
     s->q.sprev = (uint32_t *)track_alloc(s, NBUCKET, sizeof(uint32_t));
     s->q.snext = (uint32_t *)track_alloc(s, NBUCKET, sizeof(uint32_t));
@@ -815,7 +833,7 @@ static long contract_edge(cstate *s, uint32_t e0)
 static void state_free(cstate *s)
 {
     const mdc__alloc *al = s->al;
-    void *arrays[] = {s->P,  s->V,     s->E,     s->T,     s->pool,    s->npos,    s->npart,
+    void *arrays[] = {s->P_mem, s->V,  s->E,     s->T_mem,     s->pool,    s->npos,    s->npart,
                       s->sk, s->vv,    s->vnext, s->dying, s->q.key,   s->q.sprev, s->q.snext};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i) mdc__free(al, arrays[i]);
 }
