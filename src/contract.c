@@ -1272,6 +1272,7 @@ mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *
      * (halving the paths as it goes) to the skeletal edge at the end */
     for (size_t t = 0; t < m->nf; ++t) {
         uint32_t e = s.T[t].anext;
+        if (t + 16 < m->nf && s.T[t + 16].anext != NONE) PREFETCH(&s.E[s.T[t + 16].anext]);
         r.tri_edge[t] = NONE;
         if (e == NONE) continue;
         while (EDGE_STATE(s.E[e]) == EDGE_MERGED) {
