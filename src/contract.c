@@ -871,7 +871,7 @@ typedef struct atl_blocks {
 static int blocks_make(const mdc__alloc *al, const mdc_mesh *m, const double *q, const mdc__skel *r,
                        atl_blocks *b)
 {
-    size_t nb = 0;
+    size_t nb = 0, total = r->atl_off[r->ne];
     b->first = (uint32_t *)mdc__malloc_array(al, r->ne + 1, sizeof(uint32_t));
     if (!b->first) return 0;
     for (size_t e = 0; e < r->ne; ++e) {
@@ -886,14 +886,22 @@ static int blocks_make(const mdc__alloc *al, const mdc_mesh *m, const double *q,
             uint32_t i0 = r->atl_off[e] + (k - b->first[e]) * ABLOCK, i1 = i0 + ABLOCK;
             double lo[3] = {DBL_MAX, DBL_MAX, DBL_MAX}, hi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
             if (i1 > r->atl_off[e + 1]) i1 = r->atl_off[e + 1];
-            for (uint32_t i = i0; i < i1; ++i)
+            for (uint32_t i = i0; i < i1; ++i) {
+                /* the ATLs list triangles from all over the mesh: ask for
+                 * the corners 16 ahead and their positions 8 ahead */
+                if (i + 16 < total) PREFETCH(m->tri + 3 * (size_t)r->atl[i + 16]);
+                if (i + 8 < total) {
+                    const uint32_t *t8 = m->tri + 3 * (size_t)r->atl[i + 8];
+                    for (int c = 0; c < 3; ++c) PREFETCH(q + 3 * (size_t)t8[c]);
+                }
                 for (int c = 0; c < 3; ++c) {
                     const double *x = q + 3 * (size_t)m->tri[3 * (size_t)r->atl[i] + (size_t)c];
-                    for (int j = 0; j < 3; ++j) {
+                        for (int j = 0; j < 3; ++j) {
                         if (x[j] < lo[j]) lo[j] = x[j];
                         if (x[j] > hi[j]) hi[j] = x[j];
                     }
                 }
+            }
             for (int j = 0; j < 3; ++j) {
                 b->box[6 * (size_t)k + (size_t)j] = 0.5 * (lo[j] + hi[j]);
                 b->box[6 * (size_t)k + 3 + (size_t)j] = 0.5 * (hi[j] - lo[j]);
