@@ -81,9 +81,10 @@ typedef struct vhot {
 } vhot;
 
 typedef struct vrec {
-    uint32_t cbeg;  /* corners: pool[cbeg .. cbeg + ccnt); block header at cbeg - 2 */
+    uint32_t cbeg;  /* corners: pool[cbeg .. cbeg + ccnt); the block's
+                       header is pool[cbeg - 2] (owner), pool[cbeg - 1]
+                       (capacity) */
     uint32_t ccnt;
-    uint32_t ccap;
     uint32_t node;  /* skeleton vertex the slot is frozen as, or NONE */
     uint32_t vpend; /* tail of the slot's pending virtual edges */
 } vrec;
@@ -135,11 +136,11 @@ typedef struct cstate {
     size_t nv, nf, ne;
     size_t bytes, peak;
 
-    vhot *P;          /* P and T on 64-byte lines: see track_alloc_lines */
+    vhot *P;          /* P, V and T on 64-byte lines: see track_alloc_lines */
     vrec *V;
     cedge *E;
     ctri *T;
-    void *P_mem, *T_mem;
+    void *P_mem, *V_mem, *T_mem;
     uint32_t *pool;   /* corner arena */
     size_t pool_size, pool_cap;
     equeue q;
@@ -167,7 +168,7 @@ static void *track_alloc(cstate *s, size_t count, size_t size)
 }
 
 /* A tracked array whose first element starts a cache line, so that
- * 32-byte records never straddle two (the C library puts large blocks 16
+ * 16- and 32-byte records never straddle two (the C library puts large blocks 16
  * bytes past a page boundary). *mem gets what is to be freed. */
 #define LINE 64
 static void *track_alloc_lines(cstate *s, size_t count, size_t size, void **mem)
@@ -512,7 +513,7 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
     s->nf = nf;
     s->ne = ne;
     s->P = (vhot *)track_alloc_lines(s, nv, sizeof(vhot), &s->P_mem);
-    s->V = (vrec *)track_alloc(s, nv, sizeof(vrec));
+    s->V = (vrec *)track_alloc_lines(s, nv, sizeof(vrec), &s->V_mem);
     s->E = (cedge *)track_alloc(s, ne, sizeof(cedge));
     s->T = (ctri *)track_alloc_lines(s, nf, sizeof(ctri), &s->T_mem);
     if (!s->P || !s->V || !s->E || !s->T) return 0;
@@ -528,7 +529,7 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
         memcpy(s->P[v].pos, q + 3 * v, sizeof s->P[v].pos);
         s->P[v].mark = NONE;
         s->P[v].part = 0;
-        r->cbeg = r->ccnt = r->ccap = 0;
+        r->cbeg = r->ccnt = 0;
         r->node = r->vpend = NONE;
     }
     for (size_t e = 0; e < ne; ++e) {
@@ -551,22 +552,23 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
         T->dead = (uint32_t)!valid;
         if (!valid) continue;
         for (int k = 0; k < 3; ++k) {
-            s->V[tv[k]].ccap++;
+            s->V[tv[k]].ccnt++; /* counted here, filled below */
             s->P[tv[k]].part = m->face_part[t];
             s->E[T->e[k]].ls++;
         }
     }
     /* one block per slot, in slot order, sized to its corners */
-    for (size_t v = 0; v < nv; ++v) total += 2 + (size_t)s->V[v].ccap;
+    for (size_t v = 0; v < nv; ++v) total += 2 + (size_t)s->V[v].ccnt;
     s->pool_cap = total + total / 4 + 16;
     s->pool = (uint32_t *)track_alloc(s, s->pool_cap, sizeof(uint32_t));
     if (!s->pool) return 0;
     s->pool_size = 0;
     for (size_t v = 0; v < nv; ++v) {
         s->pool[s->pool_size] = (uint32_t)v;
-        s->pool[s->pool_size + 1] = s->V[v].ccap;
+        s->pool[s->pool_size + 1] = s->V[v].ccnt;
         s->V[v].cbeg = (uint32_t)(s->pool_size + 2);
-        s->pool_size += 2 + (size_t)s->V[v].ccap;
+        s->pool_size += 2 + (size_t)s->V[v].ccnt;
+        s->V[v].ccnt = 0;
     }
     for (size_t t = 0; t < nf; ++t) {
         if (s->T[t].dead) continue;
@@ -727,8 +729,8 @@ static long contract_edge(cstate *s, uint32_t e0)
     }
 
     /* 5. v's surviving corners join u's block */
-    if (s->V[u].ccnt + kept > s->V[u].ccap) {
-        uint32_t cap = s->V[u].ccap + s->V[u].ccap / 2, un = s->V[u].ccnt, oldu, oldv;
+    if (s->V[u].ccnt + kept > s->pool[s->V[u].cbeg - 1]) {
+        uint32_t ucap = s->pool[s->V[u].cbeg - 1], cap = ucap + ucap / 2, un = s->V[u].ccnt, oldu, oldv;
         if (cap < un + kept) cap = un + kept;
         if (cap < 8) cap = 8;
         /* the new block goes at the end; nothing is lost if the arena is
@@ -760,7 +762,6 @@ static long contract_edge(cstate *s, uint32_t e0)
         memcpy(s->pool + s->pool_size + 2 + un, s->pool + oldv, kept * sizeof(uint32_t));
         s->pool[oldu - 2] = NONE;
         s->V[u].cbeg = (uint32_t)(s->pool_size + 2);
-        s->V[u].ccap = cap;
         s->V[u].ccnt = un + kept;
         s->pool_size += 2 + (size_t)cap;
         vb = oldv;
@@ -769,7 +770,7 @@ static long contract_edge(cstate *s, uint32_t e0)
         s->V[u].ccnt += kept;
     }
     s->pool[vb - 2] = NONE; /* v's block is free */
-    s->V[v].ccnt = s->V[v].ccap = 0;
+    s->V[v].ccnt = 0;
 
     /* 6. move u to the midpoint; hand ATL(u,v), which collapsed onto the
      * point, to the dying triangles' edge that is now shortest */
@@ -833,7 +834,7 @@ static long contract_edge(cstate *s, uint32_t e0)
 static void state_free(cstate *s)
 {
     const mdc__alloc *al = s->al;
-    void *arrays[] = {s->P_mem, s->V,  s->E,     s->T_mem,     s->pool,    s->npos,    s->npart,
+    void *arrays[] = {s->P_mem, s->V_mem, s->E, s->T_mem,     s->pool,    s->npos,    s->npart,
                       s->sk, s->vv,    s->vnext, s->dying, s->q.key,   s->q.sprev, s->q.snext};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i) mdc__free(al, arrays[i]);
 }
