@@ -684,13 +684,25 @@ static long contract_edge(cstate *s, uint32_t e0)
     }
 
     /* the triangle records of the edge most likely next, whose corner
-     * blocks the main loop asked for before this contraction began */
+     * blocks the main loop asked for before this contraction began, and
+     * the slot records of the edge after it (most likely the least of its
+     * children), whose edge records the main loop asked for */
     if (s->q.size > 0) {
         const cedge *nx = &s->E[(uint32_t)s->q.key[0]];
+        uint64_t bk = UINT64_MAX;
         for (int j = 0; j < 2; ++j) {
             const vrec *r = &s->V[nx->v[j]];
             const uint32_t *pc = s->pool + r->cbeg;
             for (uint32_t i = 0; i < r->ccnt; ++i) PREFETCH(&s->T[pc[i] / 3]);
+        }
+        for (size_t c = 1; c < 5 && c < s->q.size; ++c)
+            if (s->q.key[c] < bk) bk = s->q.key[c];
+        if (bk != UINT64_MAX) {
+            const cedge *n2 = &s->E[(uint32_t)bk];
+            PREFETCH(&s->V[n2->v[0]]);
+            PREFETCH(&s->V[n2->v[1]]);
+            PREFETCH(&s->P[n2->v[0]]);
+            PREFETCH(&s->P[n2->v[1]]);
         }
     }
 
@@ -1213,27 +1225,18 @@ mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *
          * after that one of its children: start loading their records
          * while this one is worked on (the walks are latency bound). */
         if (s.q.size > 0) {
-            /* a three-stage pipeline: the corner blocks of the next edge
-             * (whose vertex records the last round asked for), the vertex
-             * records of the one after (the least of the top's children,
-             * whose edge records the last round asked for), and the edge
-             * records of the top's children */
+            /* a pipeline of loads, each asked for about half a
+             * contraction before it is read: here the corner blocks of
+             * the next edge (whose slot records the last contraction
+             * asked for) and the edge records of the top's children;
+             * halfway through contract_edge the next edge's triangles and
+             * the slot records of the least child; at the start of
+             * contract_edge the spokes of its triangles */
             const cedge *nx = &s.E[(uint32_t)s.q.key[0]];
             const vrec *a = &s.V[nx->v[0]], *b = &s.V[nx->v[1]];
-            uint64_t bk = UINT64_MAX;
             PREFETCH(&s.pool[a->cbeg]);
             PREFETCH(&s.pool[b->cbeg]);
-            for (size_t c = 1; c < 5 && c < s.q.size; ++c) {
-                if (s.q.key[c] < bk) bk = s.q.key[c];
-                PREFETCH(&s.E[(uint32_t)s.q.key[c]]);
-            }
-            if (bk != UINT64_MAX) {
-                const cedge *n2 = &s.E[(uint32_t)bk];
-                PREFETCH(&s.V[n2->v[0]]);
-                PREFETCH(&s.V[n2->v[1]]);
-                PREFETCH(&s.P[n2->v[0]]);
-                PREFETCH(&s.P[n2->v[1]]);
-            }
+            for (size_t c = 1; c < 5 && c < s.q.size; ++c) PREFETCH(&s.E[(uint32_t)s.q.key[c]]);
         }
         died = contract_edge(&s, e0);
         if (died < 0) goto fail;
