@@ -142,6 +142,18 @@ void *mdc__malloc_array(const mdc__alloc *al, size_t count, size_t size)
     return mdc__malloc(al, n);
 }
 
+void *mdc__malloc_lines(const mdc__alloc *al, size_t count, size_t size, void **mem)
+{
+    size_t n;
+    void *p;
+    *mem = NULL;
+    if (!mdc__mul_ok(count ? count : 1, size, &n) || !mdc__add_ok(n, MDC__LINE, &n)) return NULL;
+    p = mdc__malloc(al, n);
+    if (!p) return NULL;
+    *mem = p;
+    return (void *)(((uintptr_t)p + MDC__LINE - 1) & ~(uintptr_t)(MDC__LINE - 1));
+}
+
 void *mdc__calloc_array(const mdc__alloc *al, size_t count, size_t size)
 {
     size_t n;

@@ -167,21 +167,16 @@ static void *track_alloc(cstate *s, size_t count, size_t size)
     return p;
 }
 
-/* A tracked array whose first element starts a cache line, so that
- * 16- and 32-byte records never straddle two (the C library puts large blocks 16
- * bytes past a page boundary). *mem gets what is to be freed. */
-#define LINE 64
+/* A tracked array on cache lines (mdc__malloc_lines): the 16- and
+ * 32-byte records never straddle two. *mem gets what is to be freed. */
 static void *track_alloc_lines(cstate *s, size_t count, size_t size, void **mem)
 {
-    size_t n = count ? count : 1;
-    void *p;
-    if (n > (SIZE_MAX - LINE) / size) return NULL;
-    p = mdc__malloc(s->al, n * size + LINE);
-    *mem = p;
-    if (!p) return NULL;
-    s->bytes += n * size + LINE;
-    if (s->bytes > s->peak) s->peak = s->bytes;
-    return (void *)(((uintptr_t)p + LINE - 1) & ~(uintptr_t)(LINE - 1));
+    void *p = mdc__malloc_lines(s->al, count, size, mem);
+    if (p) {
+        s->bytes += (count ? count : 1) * size + MDC__LINE;
+        if (s->bytes > s->peak) s->peak = s->bytes;
+    }
+    return p;
 }
 
 /* Grows a tracked array from *cap to at least need elements (1.5x). */
@@ -909,7 +904,7 @@ static int blocks_make(const mdc__alloc *al, const mdc_mesh *m, const double *q,
                 }
                 for (int c = 0; c < 3; ++c) {
                     const double *x = q + 3 * (size_t)m->tri[3 * (size_t)r->atl[i] + (size_t)c];
-                        for (int j = 0; j < 3; ++j) {
+                    for (int j = 0; j < 3; ++j) {
                         if (x[j] < lo[j]) lo[j] = x[j];
                         if (x[j] > hi[j]) hi[j] = x[j];
                     }

@@ -40,6 +40,13 @@ void mdc__free(const mdc__alloc *al, void *ptr);
 void *mdc__malloc_array(const mdc__alloc *al, size_t count, size_t size);
 void *mdc__calloc_array(const mdc__alloc *al, size_t count, size_t size);
 void *mdc__realloc_array(const mdc__alloc *al, void *ptr, size_t count, size_t size);
+/* count elements of size bytes (not zeroed), the first starting on a
+ * cache line, so that records of a line's size or a divisor of it never
+ * straddle two (the C library puts large blocks 16 bytes past a page
+ * boundary). *mem gets the block to pass to mdc__free; NULL on overflow
+ * or failure. The block is MDC__LINE bytes longer than the array. */
+#define MDC__LINE 64
+void *mdc__malloc_lines(const mdc__alloc *al, size_t count, size_t size, void **mem);
 
 /* Overflow-checked arithmetic; return 0 on overflow. */
 static inline int mdc__mul_ok(size_t a, size_t b, size_t *out)

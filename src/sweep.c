@@ -470,7 +470,6 @@ typedef struct trec {
                           none, NB_MANY when edge_face must be read */
     uint32_t stamp;    /* the sweep that reached it */
     uint32_t secstamp; /* step at which a loop walk used it */
-    uint32_t front_at; /* sample at which it was reached */
     double area;
     uint8_t nbelow;    /* vertices below the plane when last looked at */
     uint8_t valid;     /* three distinct vertices */
@@ -479,7 +478,6 @@ typedef struct trec {
 
 #define NB_NONE UINT32_MAX
 #define NB_MANY (UINT32_MAX - 1) /* max_faces keeps triangle ids below it */
-#define TREC_ALIGN 64
 
 typedef struct sstate {
     mdc_decomp *d;
@@ -488,7 +486,7 @@ typedef struct sstate {
     const mdc__alloc *al;
     uint32_t cur;         /* stamp of the current sweep */
     uint32_t step;        /* stamp of the current step, for edge records */
-    trec *tr;             /* nf, aligned to TREC_ALIGN */
+    trec *tr;             /* nf, on cache lines (mdc__malloc_lines) */
     void *tr_mem;         /* what was allocated for tr */
     double pe[3];         /* the plane's point when it last turned */
     double shift;         /* how far it moved along its normal since */
@@ -510,7 +508,8 @@ typedef struct sstate {
      * of each triangle so that it reads this array and not the records */
     struct visit {
         uint32_t tri;
-        uint32_t front_at; /* as in the record; VISIT_TAKEN once assigned */
+        uint32_t front_at; /* sample at which it was reached; VISIT_TAKEN
+                              once assigned */
         double area;
     } *vis;
     size_t nvis, cvis;
@@ -558,7 +557,6 @@ static int visit(sstate *s, uint32_t g, uint32_t sample)
     trec *r = &s->tr[g];
     if (!grow(s->al, (void **)&s->vis, &s->cvis, s->nvis + 1, sizeof *s->vis)) return 0;
     r->stamp = s->cur;
-    r->front_at = sample;
     s->vis[s->nvis].tri = g;
     s->vis[s->nvis].front_at = sample;
     s->vis[s->nvis].area = r->area;
@@ -1409,8 +1407,7 @@ mdc_status mdc__sweep_all(mdc_decomp *d, const mdc__progress *prog, mdc_diag *di
     s.q = d->q;
     s.al = al;
     d->tri_comp = (uint32_t *)mdc__malloc_array(al, m->nf ? m->nf : 1, sizeof(uint32_t));
-    s.tr_mem = mdc__calloc_array(al, (m->nf ? m->nf : 1) + 1, sizeof(trec));
-    s.tr = s.tr_mem ? (trec *)(((uintptr_t)s.tr_mem + TREC_ALIGN - 1) & ~(uintptr_t)(TREC_ALIGN - 1)) : NULL;
+    s.tr = (trec *)mdc__malloc_lines(al, m->nf, sizeof(trec), &s.tr_mem);
     s.limb = (double *)mdc__calloc_array(al, d->skel.nn ? d->skel.nn : 1, sizeof(double));
     s.tnorm = (double *)mdc__malloc_array(al, m->nf ? m->nf : 1, 3 * sizeof(double));
     s.part_area = (double *)mdc__calloc_array(al, m->nparts ? m->nparts : 1, sizeof(double));
@@ -1426,6 +1423,8 @@ mdc_status mdc__sweep_all(mdc_decomp *d, const mdc__progress *prog, mdc_diag *di
     for (size_t t = 0; t < m->nf; ++t) {
         const uint32_t *tv = m->tri + 3 * t;
         trec *r = &s.tr[t];
+        r->stamp = r->secstamp = 0;
+        r->nbelow = r->assigned = 0;
         r->valid = (uint8_t)(tv[0] != tv[1] && tv[1] != tv[2] && tv[0] != tv[2]);
         r->area = tri_area(d->q, tv);
         s.part_area[m->face_part[t]] += r->area;
