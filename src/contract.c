@@ -53,9 +53,11 @@
 
 #if defined(__GNUC__)
 #define PREFETCH(p) __builtin_prefetch(p)
+#define PREFETCH_W(p) __builtin_prefetch((p), 1)
 #define CTZ64(x) ((uint32_t)__builtin_ctzll(x))
 #else
 #define PREFETCH(p) ((void)(p))
+#define PREFETCH_W(p) ((void)(p))
 static uint32_t CTZ64(uint64_t x)
 {
     uint32_t n = 0;
@@ -102,13 +104,20 @@ typedef struct cedge {
 } cedge;
 
 #define Q_HEAP 0xfffffffeu
+#define Q_RUN 0xfffffffdu /* qa: index in the run */
+#define Q_OUT 0xfffffffcu /* popped, or removed from the run */
 #define HAS_ATL 0x80000000u
 #define AUX_BUCKET(E) ((E).aux & 0xffffu)
 #define QSHIFT 48 /* bucket = key >> QSHIFT: exponent and 7 mantissa bits */
 #define NBUCKET (1u << 15)
 
 typedef struct equeue {
-    uint64_t *key;  /* heap of the buckets below `limit`; low bits = edge */
+    uint64_t *run;  /* the least bucket's keys, sorted: run[rpos .. rlen) */
+    uint64_t *tmp;  /* scratch of the sort */
+    size_t rpos, rlen, rcap;
+    int from_run;   /* the last edge popped came from the run */
+    uint64_t *key;  /* heap of the edges that got a key below `limit` after
+                       their bucket was sorted; low bits = edge */
     size_t size, cap;
     uint32_t *sprev, *snext; /* bucket sentinels, ids ne .. ne + NBUCKET */
     uint64_t used[NBUCKET / 64]; /* buckets that may be non-empty */
@@ -116,6 +125,14 @@ typedef struct equeue {
 } equeue;
 
 #define LIVE_MASK 0x3fffffffu
+
+/* A corner: triangle t's corner k (0, 1 or 2), as t * 4 + k; triangles
+ * number at most LIVE_MASK + 1, so it fits. */
+#define CORNER(t, k) ((uint32_t)((t) << 2 | (k)))
+#define CORNER_TRI(c) ((c) >> 2)
+#define CORNER_K(c) ((c) & 3u)
+#define NEXT3(k) ((0x09u >> (2 * (k))) & 3u) /* k + 1 mod 3 */
+#define PREV3(k) ((0x12u >> (2 * (k))) & 3u) /* k - 1 mod 3 */
 #define EDGE_LIVE_COUNT(E) ((E).ls & LIVE_MASK)
 #define EDGE_STATE(E) ((E).ls >> 30)
 #define SET_STATE(E, st) ((E).ls = ((E).ls & LIVE_MASK) | ((uint32_t)(st) << 30))
@@ -336,6 +353,7 @@ static int q_insert(cstate *s, uint64_t k)
 static void q_remove(cstate *s, uint32_t e)
 {
     if (s->E[e].qb == Q_HEAP) h_remove(s, e);
+    else if (s->E[e].qb == Q_RUN) s->E[e].qb = Q_OUT; /* its run entry is skipped */
     else q_unlink(s, e);
 }
 
@@ -358,6 +376,14 @@ static int q_update(cstate *s, uint64_t k)
         else if (k > old) h_sift_down(s, i);
         return 1;
     }
+    if (s->E[e].qb == Q_RUN) {
+        /* the run's order is fixed: an edge whose key changed leaves it
+         * (its entry is skipped) for the heap or its bucket's list */
+        if (s->q.run[s->E[e].qa] == k) return 1;
+        if (b < s->q.limit) return h_push(s, k);
+        q_link(s, e, b);
+        return 1;
+    }
     /* a listed edge whose key stays in its bucket stays where it is: the
      * bucket's edges get their keys afresh when it is moved to the heap */
     if (b == AUX_BUCKET(s->E[e])) return 1;
@@ -367,13 +393,72 @@ static int q_update(cstate *s, uint64_t k)
     return 1;
 }
 
+/* Sorts the n keys a[] of one bucket (their top 16 bits are equal): least
+ * significant byte first, skipping the bytes every key shares; tmp has
+ * room for n. Keys are distinct (their low bits are the edge), so the
+ * order is total. */
+static void sort_keys(uint64_t *a, uint64_t *tmp, size_t n)
+{
+    uint32_t cnt[6][256];
+    uint64_t *src = a, *dst = tmp;
+    if (n < 48) {
+        for (size_t i = 1; i < n; ++i) {
+            uint64_t k = a[i];
+            size_t j = i;
+            for (; j > 0 && a[j - 1] > k; --j) a[j] = a[j - 1];
+            a[j] = k;
+        }
+        return;
+    }
+    memset(cnt, 0, sizeof cnt);
+    for (size_t i = 0; i < n; ++i)
+        for (int d = 0; d < 6; ++d) cnt[d][(a[i] >> (8 * d)) & 255u]++;
+    for (int d = 0; d < 6; ++d) {
+        uint32_t sum = 0, *c = cnt[d];
+        uint64_t *t;
+        if (c[(src[0] >> (8 * d)) & 255u] == n) continue; /* one value: in order */
+        for (int x = 0; x < 256; ++x) {
+            uint32_t k = c[x];
+            c[x] = sum;
+            sum += k;
+        }
+        for (size_t i = 0; i < n; ++i) dst[c[(src[i] >> (8 * d)) & 255u]++] = src[i];
+        t = src;
+        src = dst;
+        dst = t;
+    }
+    if (src != a) memcpy(a, src, n * sizeof *a);
+}
+
 /* The edge with the least key; NONE when the queue is empty, and on no
- * memory (*oom set). */
+ * memory (*oom set). The least keys are in the run (sorted when their
+ * bucket came up) and in the heap (edges whose key changed since): the
+ * smaller of the two heads goes. */
 static uint32_t q_pop(cstate *s, int *oom)
 {
-    uint32_t top;
-    while (s->q.size == 0) {
+    for (;;) {
         uint32_t b = s->q.limit, w;
+        size_t n = 0;
+        while (s->q.rpos < s->q.rlen) {
+            uint64_t k = s->q.run[s->q.rpos];
+            uint32_t e = (uint32_t)k;
+            if (s->E[e].qb != Q_RUN) { /* left the run since */
+                s->q.rpos++;
+                continue;
+            }
+            if (s->q.size > 0 && s->q.key[0] < k) break;
+            s->q.rpos++;
+            s->E[e].qb = Q_OUT;
+            s->q.from_run = 1;
+            return e;
+        }
+        if (s->q.size > 0) {
+            uint32_t top = (uint32_t)s->q.key[0];
+            h_remove(s, top);
+            s->E[top].qb = Q_OUT;
+            s->q.from_run = 0;
+            return top;
+        }
         /* the next bucket that has an edge */
         for (;;) {
             if (b >= NBUCKET) return NONE;
@@ -391,20 +476,29 @@ static uint32_t q_pop(cstate *s, int *oom)
             ++b;
         }
         s->q.limit = b + 1;
-        /* move its edges into the heap */
-        for (uint32_t e = s->q.snext[b], nx; e != (uint32_t)s->ne + b; e = nx) {
-            nx = s->E[e].qb;
-            if (!h_push(s, edge_key(s, e))) {
-                *oom = 1;
-                return NONE;
+        /* its edges, with their keys afresh, become the run */
+        for (uint32_t e = s->q.snext[b]; e != (uint32_t)s->ne + b; e = s->E[e].qb) {
+            if (n == s->q.rcap) {
+                size_t c2 = s->q.rcap;
+                if (!track_grow(s, (void **)&s->q.run, &s->q.rcap, n + 1, sizeof(uint64_t)) ||
+                    !track_grow(s, (void **)&s->q.tmp, &c2, s->q.rcap, sizeof(uint64_t))) {
+                    *oom = 1;
+                    return NONE;
+                }
             }
+            s->q.run[n++] = edge_key(s, e);
         }
+        sort_keys(s->q.run, s->q.tmp, n);
+        for (size_t i = 0; i < n; ++i) {
+            cedge *E = &s->E[(uint32_t)s->q.run[i]];
+            E->qa = (uint32_t)i;
+            E->qb = Q_RUN;
+        }
+        s->q.rpos = 0;
+        s->q.rlen = n;
         s->q.snext[b] = s->q.sprev[b] = (uint32_t)s->ne + b;
         s->q.used[b >> 6] &= ~((uint64_t)1 << (b & 63));
     }
-    top = (uint32_t)s->q.key[0];
-    h_remove(s, top);
-    return top;
 }
 
 /* Grows two parallel tracked arrays to hold one more element. */
@@ -569,7 +663,7 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
         if (s->T[t].dead) continue;
         for (int k = 0; k < 3; ++k) {
             vrec *r = &s->V[m->tri[3 * t + (size_t)k]];
-            s->pool[r->cbeg + r->ccnt++] = (uint32_t)(3 * t + (size_t)k);
+            s->pool[r->cbeg + r->ccnt++] = CORNER(t, k);
         }
     }
     for (size_t e = 0; e < ne; ++e) {
@@ -588,9 +682,64 @@ static void merge_edge(cstate *s, uint32_t e, uint32_t f)
     q_remove(s, e);
 }
 
-/* Contracts edge e0. Returns the number of triangles that died, or -1 when
- * memory ran out. */
-static long contract_edge(cstate *s, uint32_t e0)
+/* Asks for the spokes of slot w (each is some corner's edge (corner,
+ * next corner) round a closed fan) and the neighbours they lead to, from
+ * the triangle records of its corners. */
+static void prefetch_spokes(const cstate *s, uint32_t w)
+{
+    const vrec *r = &s->V[w];
+    const uint32_t *pc = s->pool + r->cbeg;
+    for (uint32_t i = 0; i < r->ccnt; ++i) {
+        uint32_t c = pc[i], k = CORNER_K(c), k1 = NEXT3(k);
+        const ctri *T = &s->T[CORNER_TRI(c)];
+        PREFETCH(&s->E[T->e[k]]);
+        PREFETCH(&s->P[T->v[k1]]);
+    }
+}
+
+/* The run entry d places ahead (0: the next), when it still holds its
+ * edge. */
+static const cedge *run_ahead(const cstate *s, size_t d)
+{
+    size_t i = s->q.rpos + d;
+    const cedge *E;
+    if (i >= s->q.rlen) return NULL;
+    E = &s->E[(uint32_t)s->q.run[i]];
+    return E->qb == Q_RUN ? E : NULL;
+}
+
+/* The load pipeline, for the run's next edges: the edge record of the
+ * fifth, the slot records of the fourth, the corner blocks of the third,
+ * the triangle records of the second and the spokes and neighbours of
+ * the next one's triangles. */
+static void prefetch_ahead(const cstate *s)
+{
+    const cedge *x;
+    if (s->q.rpos + 4 < s->q.rlen) PREFETCH(&s->E[(uint32_t)s->q.run[s->q.rpos + 4]]);
+    if ((x = run_ahead(s, 3)) != NULL)
+        for (int j = 0; j < 2; ++j) {
+            PREFETCH(&s->V[x->v[j]]);
+            PREFETCH(&s->P[x->v[j]]);
+        }
+    if ((x = run_ahead(s, 2)) != NULL)
+        for (int j = 0; j < 2; ++j) {
+            const vrec *r = &s->V[x->v[j]];
+            PREFETCH(&s->pool[r->cbeg]);
+            if (r->ccnt) PREFETCH(&s->pool[r->cbeg + r->ccnt - 1]);
+        }
+    if ((x = run_ahead(s, 1)) != NULL)
+        for (int j = 0; j < 2; ++j) {
+            const vrec *r = &s->V[x->v[j]];
+            const uint32_t *pc = s->pool + r->cbeg;
+            for (uint32_t i = 0; i < r->ccnt; ++i) PREFETCH(&s->T[CORNER_TRI(pc[i])]);
+        }
+    if ((x = run_ahead(s, 0)) != NULL)
+        for (int j = 0; j < 2; ++j) prefetch_spokes(s, x->v[j]);
+}
+
+/* Contracts edge e0; cold when it was not in the load pipeline. Returns
+ * the number of triangles that died, or -1 when memory ran out. */
+static long contract_edge(cstate *s, uint32_t e0, int cold)
 {
     uint32_t a = s->E[e0].v[0], b = s->E[e0].v[1], u, v;
     uint32_t kept = 0, ub, vb, n;
@@ -605,22 +754,10 @@ static long contract_edge(cstate *s, uint32_t e0)
         v = b;
     }
 
-    /* the edges and neighbours of both slots, for steps 2 to 4: ask for
-     * all of them at once rather than one loop at a time (the main loop
-     * asked for the triangle records one contraction ago) */
-    for (int j = 0; j < 2; ++j) {
-        const vrec *r = &s->V[j ? v : u];
-        const uint32_t *pc = s->pool + r->cbeg;
-        for (uint32_t i = 0; i < r->ccnt; ++i) {
-            uint32_t c = pc[i], t = c / 3, k = c - 3 * t;
-            uint32_t k1 = k == 2 ? 0 : k + 1;
-            const ctri *T = &s->T[t];
-            /* round a closed fan every spoke is some triangle's e[k] */
-            PREFETCH(&s->E[T->e[k]]);
-            if (j) PREFETCH(&s->E[T->e[k1]]); /* step 4 looks at all three */
-            PREFETCH(&s->P[T->v[k1]]);
-        }
-    }
+    /* an edge from the heap was not in the load pipeline: ask for its
+     * spokes and neighbours now */
+    if (cold)
+        for (int j = 0; j < 2; ++j) prefetch_spokes(s, j ? v : u);
 
     /* 1. virtual edges: a frozen endpoint stays, the mesh goes on with w */
     if (s->V[u].node != NONE) {
@@ -641,8 +778,8 @@ static long contract_edge(cstate *s, uint32_t e0)
     ub = s->V[u].cbeg;
     n = 0;
     for (uint32_t i = 0; i < s->V[u].ccnt; ++i) {
-        uint32_t c = s->pool[ub + i], t = c / 3, k = c - 3 * t;
-        uint32_t k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
+        uint32_t c = s->pool[ub + i], t = CORNER_TRI(c), k = CORNER_K(c);
+        uint32_t k1 = NEXT3(k), k2 = PREV3(k);
         const ctri *T = &s->T[t];
         if (T->dead) continue;
         s->pool[ub + n++] = c;
@@ -651,70 +788,39 @@ static long contract_edge(cstate *s, uint32_t e0)
     }
     s->V[u].ccnt = n;
 
-    /* 3. v's edges: (v,x) merges into an existing (u,x), else becomes it */
+    /* 3. v's triangles, each in turn: its two edges at v, (v,x), merge
+     * into an existing (u,x), else become it (an edge that the triangle
+     * before merged is seen as merged); then the triangle, if it holds u,
+     * dies onto the merged edge (u,x), else it is relabelled to u (and
+     * kept at the front of v's block). Its third edge is current: only
+     * edges at v merge here, and earlier merges were written into every
+     * live triangle of the merged edge's endpoints. */
     vb = s->V[v].cbeg;
-    for (uint32_t i = 0; i < s->V[v].ccnt; ++i) {
-        uint32_t c = s->pool[vb + i], t = c / 3, k = c - 3 * t;
-        uint32_t k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
-        uint32_t ej[2], xj[2];
-        const ctri *T = &s->T[t];
-        if (T->dead) continue;
-        ej[0] = T->e[k];
-        xj[0] = T->v[k1];
-        ej[1] = T->e[k2];
-        xj[1] = T->v[k2];
-        for (int j = 0; j < 2; ++j) {
-            uint32_t e = ej[j], x = xj[j], f;
-            cedge *E = &s->E[e];
-            if (x == u || EDGE_STATE(*E) != EDGE_LIVE || (E->v[0] != v && E->v[1] != v)) continue;
-            f = s->P[x].mark;
-            if (f != NONE) {
-                merge_edge(s, e, f);
-            } else {
-                if (E->v[0] == v) E->v[0] = u;
-                else E->v[1] = u;
-                s->P[x].mark = e;
-            }
-        }
-    }
-
-    /* the triangle records of the edge most likely next, whose corner
-     * blocks the main loop asked for before this contraction began, and
-     * the slot records of the edge after it (most likely the least of its
-     * children), whose edge records the main loop asked for */
-    if (s->q.size > 0) {
-        const cedge *nx = &s->E[(uint32_t)s->q.key[0]];
-        uint64_t bk = UINT64_MAX;
-        for (int j = 0; j < 2; ++j) {
-            const vrec *r = &s->V[nx->v[j]];
-            const uint32_t *pc = s->pool + r->cbeg;
-            for (uint32_t i = 0; i < r->ccnt; ++i) PREFETCH(&s->T[pc[i] / 3]);
-        }
-        for (size_t c = 1; c < 5 && c < s->q.size; ++c)
-            if (s->q.key[c] < bk) bk = s->q.key[c];
-        if (bk != UINT64_MAX) {
-            const cedge *n2 = &s->E[(uint32_t)bk];
-            PREFETCH(&s->V[n2->v[0]]);
-            PREFETCH(&s->V[n2->v[1]]);
-            PREFETCH(&s->P[n2->v[0]]);
-            PREFETCH(&s->P[n2->v[1]]);
-        }
-    }
-
-    /* 4. v's triangles: those holding u die onto the merged edge (u,x); the
-     * others are relabelled to u (kept at the front of v's block) */
     s->ndying = 0;
     for (uint32_t i = 0; i < s->V[v].ccnt; ++i) {
-        uint32_t c = s->pool[vb + i], t = c / 3, k = c - 3 * t;
-        uint32_t k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1, y1, y2;
+        uint32_t c = s->pool[vb + i], t = CORNER_TRI(c), k = CORNER_K(c);
+        uint32_t kj[2], y1, y2;
         ctri *T = &s->T[t];
         if (T->dead) continue;
-        for (uint32_t j = 0; j < 3; ++j) {
-            uint32_t e = T->e[j];
-            if (EDGE_STATE(s->E[e]) == EDGE_MERGED) T->e[j] = s->E[e].v[0];
+        kj[0] = k;        /* edge (v, corner k + 1) */
+        kj[1] = PREV3(k); /* edge (corner k - 1, v) */
+        for (int j = 0; j < 2; ++j) {
+            uint32_t e = T->e[kj[j]], x = T->v[j ? kj[1] : NEXT3(k)], f;
+            cedge *E = &s->E[e];
+            if (x != u && EDGE_STATE(*E) == EDGE_LIVE && (E->v[0] == v || E->v[1] == v)) {
+                f = s->P[x].mark;
+                if (f != NONE) {
+                    merge_edge(s, e, f);
+                } else {
+                    if (E->v[0] == v) E->v[0] = u;
+                    else E->v[1] = u;
+                    s->P[x].mark = e;
+                }
+            }
+            if (EDGE_STATE(*E) == EDGE_MERGED) T->e[kj[j]] = E->v[0];
         }
-        y1 = T->v[k1];
-        y2 = T->v[k2];
+        y1 = T->v[NEXT3(k)];
+        y2 = T->v[kj[1]];
         if (y1 == u || y2 == u) {
             uint32_t o = y1 == u ? y2 : y1, f = s->P[o].mark;
             T->dead = 1;
@@ -735,7 +841,7 @@ static long contract_edge(cstate *s, uint32_t e0)
         s->pool[vb + kept++] = c;
     }
 
-    /* 5. v's surviving corners join u's block */
+    /* 4. v's surviving corners join u's block */
     if (s->V[u].ccnt + kept > s->pool[s->V[u].cbeg - 1]) {
         uint32_t ucap = s->pool[s->V[u].cbeg - 1], cap = ucap + ucap / 2, un = s->V[u].ccnt, oldu, oldv;
         if (cap < un + kept) cap = un + kept;
@@ -779,7 +885,7 @@ static long contract_edge(cstate *s, uint32_t e0)
     s->pool[vb - 2] = NONE; /* v's block is free */
     s->V[v].ccnt = 0;
 
-    /* 6. move u to the midpoint; hand ATL(u,v), which collapsed onto the
+    /* 5. move u to the midpoint; hand ATL(u,v), which collapsed onto the
      * point, to the dying triangles' edge that is now shortest */
     for (int k = 0; k < 3; ++k) s->P[u].pos[k] = 0.5 * (s->P[u].pos[k] + s->P[v].pos[k]);
     if ((s->E[e0].aux & HAS_ATL) && s->ndying > 0) {
@@ -802,12 +908,12 @@ static long contract_edge(cstate *s, uint32_t e0)
         SET_STATE(s->E[e0], EDGE_DEAD);
     }
 
-    /* 7. u's live edges get their new lengths (each neighbour once: its
+    /* 6. u's live edges get their new lengths (each neighbour once: its
      * mark is cleared when seen) */
     ub = s->V[u].cbeg;
     for (uint32_t i = 0; i < s->V[u].ccnt; ++i) {
-        uint32_t c = s->pool[ub + i], t = c / 3, k = c - 3 * t;
-        uint32_t k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
+        uint32_t c = s->pool[ub + i], t = CORNER_TRI(c), k = CORNER_K(c);
+        uint32_t k1 = NEXT3(k), k2 = PREV3(k);
         const ctri *T = &s->T[t];
         uint32_t x1, x2;
         if (T->dead) continue;
@@ -823,7 +929,7 @@ static long contract_edge(cstate *s, uint32_t e0)
         }
     }
 
-    /* 8. edges the dying triangles left without triangles are skeletal */
+    /* 7. edges the dying triangles left without triangles are skeletal */
     for (size_t i = 0; i < s->ndying; ++i) {
         uint32_t f = s->dying[i].edge, o = s->dying[i].other;
         s->P[o].mark = NONE;
@@ -842,7 +948,7 @@ static void state_free(cstate *s)
 {
     const mdc__alloc *al = s->al;
     void *arrays[] = {s->P_mem, s->V_mem, s->E, s->T_mem,     s->pool,    s->npos,    s->npart,
-                      s->sk, s->vv,    s->vnext, s->dying, s->q.key,   s->q.sprev, s->q.snext};
+                      s->sk, s->vv,    s->vnext, s->dying, s->q.key,   s->q.sprev, s->q.snext, s->q.run, s->q.tmp};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i) mdc__free(al, arrays[i]);
 }
 
@@ -1216,24 +1322,12 @@ mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *
         long died;
         if (oom) goto fail;
         if (e0 == NONE) break;
-        /* The next contraction is most likely the new top, and the one
-         * after that one of its children: start loading their records
-         * while this one is worked on (the walks are latency bound). */
-        if (s.q.size > 0) {
-            /* a pipeline of loads, each asked for about half a
-             * contraction before it is read: here the corner blocks of
-             * the next edge (whose slot records the last contraction
-             * asked for) and the edge records of the top's children;
-             * halfway through contract_edge the next edge's triangles and
-             * the slot records of the least child; at the start of
-             * contract_edge the spokes of its triangles */
-            const cedge *nx = &s.E[(uint32_t)s.q.key[0]];
-            const vrec *a = &s.V[nx->v[0]], *b = &s.V[nx->v[1]];
-            PREFETCH(&s.pool[a->cbeg]);
-            PREFETCH(&s.pool[b->cbeg]);
-            for (size_t c = 1; c < 5 && c < s.q.size; ++c) PREFETCH(&s.E[(uint32_t)s.q.key[c]]);
-        }
-        died = contract_edge(&s, e0);
+        /* The next contractions are most likely the run's next edges:
+         * start loading their records while this one is worked on (the
+         * walks are latency bound), a stage per contraction, each reading
+         * what the one before asked for a contraction ago */
+        prefetch_ahead(&s);
+        died = contract_edge(&s, e0, !s.q.from_run);
         if (died < 0) goto fail;
         done += (size_t)died;
         ++contractions;
