@@ -116,6 +116,7 @@ typedef struct equeue {
     uint64_t *tmp;  /* scratch of the sort */
     size_t rpos, rlen, rcap;
     int from_run;   /* the last edge popped came from the run */
+    uint32_t walk;  /* a step of the next bucket's list, walked ahead */
     uint64_t *key;  /* heap of the edges that got a key below `limit` after
                        their bucket was sorted; low bits = edge */
     size_t size, cap;
@@ -498,6 +499,15 @@ static uint32_t q_pop(cstate *s, int *oom)
         s->q.rlen = n;
         s->q.snext[b] = s->q.sprev[b] = (uint32_t)s->ne + b;
         s->q.used[b >> 6] &= ~((uint64_t)1 << (b & 63));
+        /* the next bucket with a list, walked a step per contraction
+         * meanwhile so that its records are near when it comes up */
+        s->q.walk = NONE;
+        for (uint32_t b2 = b + 1; b2 < NBUCKET && b2 < b + 64; ++b2)
+            if (s->q.snext[b2] != (uint32_t)s->ne + b2) {
+                s->q.walk = s->q.snext[b2];
+                PREFETCH(&s->E[s->q.walk]);
+                break;
+            }
     }
 }
 
@@ -712,9 +722,21 @@ static const cedge *run_ahead(const cstate *s, size_t d)
  * fifth, the slot records of the fourth, the corner blocks of the third,
  * the triangle records of the second and the spokes and neighbours of
  * the next one's triangles. */
-static void prefetch_ahead(const cstate *s)
+static void prefetch_ahead(cstate *s)
 {
     const cedge *x;
+    if (s->q.walk < s->ne) {
+        /* asked for a contraction ago; the walk ends at the list's
+         * sentinel, or where an edge that left the list leads */
+        const cedge *E = &s->E[s->q.walk];
+        uint32_t nx = E->qb;
+        if (EDGE_STATE(*E) == EDGE_LIVE) {
+            PREFETCH(&s->P[E->v[0]]);
+            PREFETCH(&s->P[E->v[1]]);
+        }
+        if (nx < s->ne) PREFETCH(&s->E[nx]);
+        s->q.walk = nx;
+    }
     if (s->q.rpos + 4 < s->q.rlen) PREFETCH(&s->E[(uint32_t)s->q.run[s->q.rpos + 4]]);
     if ((x = run_ahead(s, 3)) != NULL)
         for (int j = 0; j < 2; ++j) {
