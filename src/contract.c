@@ -32,14 +32,25 @@
  *
  * The queue. Lengths leave the queue in nearly increasing order, so it is
  * bucketed by the top bits of the length's float representation (a bucket
- * spans 1/128 of an octave): the buckets below a moving limit form a small
- * indexed 4-ary heap that stays in cache, and every other edge sits in an
+ * spans 1/128 of an octave). Every edge above a moving limit sits in an
  * intrusive list of its bucket, where an update is an O(1) unlink and link,
  * and nothing at all when the new key stays in the edge's bucket (the
- * bucket's keys are computed afresh when it moves to the heap).
- * When the heap runs dry the next non-empty bucket is heapified. The order
- * is exactly that of one heap over all edges: every edge in a list lies in
- * a bucket at or above the limit, above every key in the heap.
+ * bucket's keys are computed afresh when it comes up). When the edges
+ * below the limit are used up, the next non-empty bucket comes up: its
+ * keys are sorted (radix, O(n)) into a run, and the limit moves past it.
+ * An edge of the run whose key changes leaves it for a small indexed 4-ary
+ * heap, which also takes edges that get a key below the limit; a pop takes
+ * the lesser of the run's and the heap's heads. The order is exactly that
+ * of one heap over all edges: every edge in a list lies in a bucket at or
+ * above the limit, above every key in the run and the heap.
+ *
+ * Memory, not arithmetic, bounds the loop: the shortest edge of the mesh
+ * can be anywhere. Because the run is sorted, the next few contractions
+ * are known (all but about 4% of the pops on the dragon come from the
+ * run), so their loads go in a pipeline, one stage per contraction (see
+ * prefetch_ahead); and the next bucket's list is walked ahead, a step per
+ * contraction, so that its refill, which must follow the links one by
+ * one, finds them near.
  *
  * Dead corners are dropped the next time their block is walked, so each is
  * paid for once. */
