@@ -64,11 +64,9 @@
 
 #if defined(__GNUC__)
 #define PREFETCH(p) __builtin_prefetch(p)
-#define PREFETCH_W(p) __builtin_prefetch((p), 1)
 #define CTZ64(x) ((uint32_t)__builtin_ctzll(x))
 #else
 #define PREFETCH(p) ((void)(p))
-#define PREFETCH_W(p) ((void)(p))
 static uint32_t CTZ64(uint64_t x)
 {
     uint32_t n = 0;
@@ -125,7 +123,7 @@ typedef struct cedge {
 typedef struct equeue {
     uint64_t *run;  /* the least bucket's keys, sorted: run[rpos .. rlen) */
     uint64_t *tmp;  /* scratch of the sort */
-    size_t rpos, rlen, rcap;
+    size_t rpos, rlen, rcap, tcap;
     int from_run;   /* the last edge popped came from the run */
     uint32_t walk;  /* a step of the next bucket's list, walked ahead */
     uint64_t *key;  /* heap of the edges that got a key below `limit` after
@@ -491,9 +489,8 @@ static uint32_t q_pop(cstate *s, int *oom)
         /* its edges, with their keys afresh, become the run */
         for (uint32_t e = s->q.snext[b]; e != (uint32_t)s->ne + b; e = s->E[e].qb) {
             if (n == s->q.rcap) {
-                size_t c2 = s->q.rcap;
                 if (!track_grow(s, (void **)&s->q.run, &s->q.rcap, n + 1, sizeof(uint64_t)) ||
-                    !track_grow(s, (void **)&s->q.tmp, &c2, s->q.rcap, sizeof(uint64_t))) {
+                    !track_grow(s, (void **)&s->q.tmp, &s->q.tcap, s->q.rcap, sizeof(uint64_t))) {
                     *oom = 1;
                     return NONE;
                 }
