@@ -124,7 +124,6 @@ typedef struct equeue {
     uint64_t *run;  /* the least bucket's keys, sorted: run[rpos .. rlen) */
     uint64_t *tmp;  /* scratch of the sort */
     size_t rpos, rlen, rcap, tcap;
-    int from_run;   /* the last edge popped came from the run */
     uint32_t walk;  /* a step of the next bucket's list, walked ahead */
     uint64_t *key;  /* heap of the edges that got a key below `limit` after
                        their bucket was sorted; low bits = edge */
@@ -459,14 +458,12 @@ static uint32_t q_pop(cstate *s, int *oom)
             if (s->q.size > 0 && s->q.key[0] < k) break;
             s->q.rpos++;
             s->E[e].qb = Q_OUT;
-            s->q.from_run = 1;
             return e;
         }
         if (s->q.size > 0) {
             uint32_t top = (uint32_t)s->q.key[0];
             h_remove(s, top);
             s->E[top].qb = Q_OUT;
-            s->q.from_run = 0;
             return top;
         }
         /* the next bucket that has an edge */
@@ -727,9 +724,9 @@ static const cedge *run_ahead(const cstate *s, size_t d)
 }
 
 /* The load pipeline, for the run's next edges: the edge record of the
- * fifth, the slot records of the fourth, the corner blocks of the third,
- * the triangle records of the second and the spokes and neighbours of
- * the next one's triangles. */
+ * fifth, the slot records of the fourth, the corner blocks of the third
+ * and the triangle records of the second; contract_edge asks for the
+ * spokes and neighbours when it starts. */
 static void prefetch_ahead(cstate *s)
 {
     const cedge *x;
@@ -763,13 +760,11 @@ static void prefetch_ahead(cstate *s)
             const uint32_t *pc = s->pool + r->cbeg;
             for (uint32_t i = 0; i < r->ccnt; ++i) PREFETCH(&s->T[CORNER_TRI(pc[i])]);
         }
-    if ((x = run_ahead(s, 0)) != NULL)
-        for (int j = 0; j < 2; ++j) prefetch_spokes(s, x->v[j]);
 }
 
-/* Contracts edge e0; cold when it was not in the load pipeline. Returns
- * the number of triangles that died, or -1 when memory ran out. */
-static long contract_edge(cstate *s, uint32_t e0, int cold)
+/* Contracts edge e0. Returns the number of triangles that died, or -1 when
+ * memory ran out. */
+static long contract_edge(cstate *s, uint32_t e0)
 {
     uint32_t a = s->E[e0].v[0], b = s->E[e0].v[1], u, v;
     uint32_t kept = 0, ub, vb, n;
@@ -784,10 +779,10 @@ static long contract_edge(cstate *s, uint32_t e0, int cold)
         v = b;
     }
 
-    /* an edge from the heap was not in the load pipeline: ask for its
-     * spokes and neighbours now */
-    if (cold)
-        for (int j = 0; j < 2; ++j) prefetch_spokes(s, j ? v : u);
+    /* the spokes and neighbours, whose triangle records the pipeline
+     * asked for a contraction ago (asking a contraction ahead for these
+     * too gained nothing: the walk cost what it saved) */
+    for (int j = 0; j < 2; ++j) prefetch_spokes(s, j ? v : u);
 
     /* 1. virtual edges: a frozen endpoint stays, the mesh goes on with w */
     if (s->V[u].node != NONE) {
@@ -1357,7 +1352,7 @@ mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *
          * walks are latency bound), a stage per contraction, each reading
          * what the one before asked for a contraction ago */
         prefetch_ahead(&s);
-        died = contract_edge(&s, e0, !s.q.from_run);
+        died = contract_edge(&s, e0);
         if (died < 0) goto fail;
         done += (size_t)died;
         ++contractions;
