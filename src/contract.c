@@ -402,13 +402,15 @@ static int q_update(cstate *s, uint64_t k)
     return 1;
 }
 
-/* Sorts the n keys a[] of one bucket (their top 16 bits are equal): least
- * significant byte first, skipping the bytes every key shares; tmp has
- * room for n. Keys are distinct (their low bits are the edge), so the
- * order is total. */
+/* Sorts the n keys a[] of one bucket (their bits from QSHIFT up are
+ * equal): least significant byte first, up to the byte that holds bit
+ * QSHIFT - 1, skipping the bytes every key shares; tmp has room for n.
+ * Keys are distinct (their low bits are the edge), so the order is
+ * total. */
+#define SORT_BYTES ((QSHIFT + 7) / 8)
 static void sort_keys(uint64_t *a, uint64_t *tmp, size_t n)
 {
-    uint32_t cnt[6][256];
+    uint32_t cnt[SORT_BYTES][256];
     uint64_t *src = a, *dst = tmp;
     if (n < 48) {
         for (size_t i = 1; i < n; ++i) {
@@ -421,8 +423,8 @@ static void sort_keys(uint64_t *a, uint64_t *tmp, size_t n)
     }
     memset(cnt, 0, sizeof cnt);
     for (size_t i = 0; i < n; ++i)
-        for (int d = 0; d < 6; ++d) cnt[d][(a[i] >> (8 * d)) & 255u]++;
-    for (int d = 0; d < 6; ++d) {
+        for (int d = 0; d < SORT_BYTES; ++d) cnt[d][(a[i] >> (8 * d)) & 255u]++;
+    for (int d = 0; d < SORT_BYTES; ++d) {
         uint32_t sum = 0, *c = cnt[d];
         uint64_t *t;
         if (c[(src[0] >> (8 * d)) & 255u] == n) continue; /* one value: in order */
