@@ -91,6 +91,7 @@ mdc_add_test(shapes)
 
 # ---- skeleton: contraction, tree, branches ----
 mdc_add_test(skeleton)
+mdc_add_test(contract_queue)
 
 # ---- decomposition: sweep, components, quality gates ----
 mdc_add_test(decompose TIMEOUT 900)

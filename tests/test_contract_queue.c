@@ -1,0 +1,207 @@
+/* The contraction's edge queue (src/contract.c: bucket lists, the sorted
+ * run, the heap, the walk ahead), driven directly: under random updates,
+ * removals and pops, every pop must be the live edge of least key, which
+ * a plain scan over all edges finds. The skeleton tests see the queue only
+ * through its results; this test sees its order.
+ *
+ * The file includes contract.c to reach its static functions; it then
+ * defines mdc__contract itself, so the library's copy is not linked. */
+#include "contract.c"
+
+#include "test.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+
+typedef struct qfix {
+    mdc__alloc al;
+    cstate s;
+    uint8_t *live;
+} qfix;
+
+static uint64_t next_rand(uint64_t *x)
+{
+    *x ^= *x << 13;
+    *x ^= *x >> 7;
+    *x ^= *x << 17;
+    return *x;
+}
+
+/* Edge e joins slots 2e and 2e+1; slot 2e+1 sits at distance len along x. */
+static void set_length(cstate *s, uint32_t e, double len)
+{
+    s->P[2 * (size_t)e + 1].pos[0] = s->P[2 * (size_t)e].pos[0] + len;
+}
+
+/* A length: mode 0 spreads over four octaves (a few edges per bucket,
+ * sorted by insertion); mode 1 repeats 16 close values per octave exactly
+ * (ties, which break by id, in buckets large enough for the radix sort);
+ * mode 2 packs distinct lengths into a few buckets (radix sort on length
+ * bytes and id bytes). */
+static double pick_length(uint64_t *x, int mode)
+{
+    uint64_t r = next_rand(x);
+    double base = (double)(1u << (r % 4));
+    if (mode == 1) return base * (1.0 + (double)((r >> 8) % 16) / 4096.0);
+    if (mode == 2) return 1.0 + 0.01 * (double)((r >> 8) % 1000003) / 1000003.0;
+    return base * (1.0 + (double)((r >> 8) % 1000003) / 1000003.0);
+}
+
+static int fix_init(qfix *f, uint32_t ne, uint64_t *x, int mode)
+{
+    cstate *s = &f->s;
+    memset(f, 0, sizeof *f);
+    if (!mdc__alloc_init(&f->al, NULL)) return 0;
+    s->al = &f->al;
+    s->ne = ne;
+    s->nv = 2 * (size_t)ne;
+    s->P = (vhot *)calloc(s->nv, sizeof(vhot));
+    s->E = (cedge *)calloc(ne, sizeof(cedge));
+    s->V = (vrec *)calloc(s->nv, sizeof(vrec)); /* no corners: the pipeline reads them */
+    s->pool = (uint32_t *)calloc(16, sizeof(uint32_t));
+    s->T = (ctri *)calloc(1, sizeof(ctri));
+    s->q.sprev = (uint32_t *)malloc(NBUCKET * sizeof(uint32_t));
+    s->q.snext = (uint32_t *)malloc(NBUCKET * sizeof(uint32_t));
+    f->live = (uint8_t *)calloc(ne, 1);
+    if (!s->P || !s->E || !s->V || !s->pool || !s->T || !s->q.sprev || !s->q.snext || !f->live) return 0;
+    for (uint32_t b = 0; b < NBUCKET; ++b) s->q.sprev[b] = s->q.snext[b] = ne + b;
+    for (uint32_t e = 0; e < ne; ++e) {
+        set_length(s, e, pick_length(x, mode)); /* slot 2e stays at the origin */
+        s->E[e].v[0] = 2 * e;
+        s->E[e].v[1] = 2 * e + 1;
+        s->E[e].ls = 1; /* live */
+        f->live[e] = 1;
+        if (!q_insert(s, edge_key(s, e))) return 0;
+    }
+    return 1;
+}
+
+static void fix_free(qfix *f)
+{
+    free(f->s.P);
+    free(f->s.E);
+    free(f->s.V);
+    free(f->s.pool);
+    free(f->s.T);
+    free(f->s.q.sprev);
+    free(f->s.q.snext);
+    free(f->live);
+    mdc__free(&f->al, f->s.q.key);
+    mdc__free(&f->al, f->s.q.run);
+    mdc__free(&f->al, f->s.q.tmp);
+}
+
+/* Pops until empty; after each pop, changes a few live edges (longer,
+ * shorter, below the least key, unchanged) or removes one. Returns the
+ * number of pops, or -1 at the first pop that is not the least live key
+ * (*bad gets the pop's index). */
+static long drain(qfix *f, uint64_t *x, int mode, long *bad)
+{
+    cstate *s = &f->s;
+    long pops = 0;
+    for (;;) {
+        int oom = 0;
+        uint64_t best = UINT64_MAX;
+        uint32_t e;
+        for (uint32_t i = 0; i < s->ne; ++i)
+            if (f->live[i]) {
+                uint64_t k = edge_key(s, i);
+                if (k < best) best = k;
+            }
+        e = q_pop(s, &oom);
+        if (oom) return -1;
+        if (e == NONE) return best == UINT64_MAX ? pops : (*bad = pops, -1);
+        if (best == UINT64_MAX || e != (uint32_t)best) {
+            *bad = pops;
+            return -1;
+        }
+        f->live[e] = 0;
+        ++pops;
+        prefetch_ahead(s); /* reads the run and the walk's records */
+        for (int j = 0; j < 4; ++j) {
+            uint32_t g = (uint32_t)(next_rand(x) % s->ne);
+            uint64_t r = next_rand(x) % 16;
+            double len = s->P[2 * (size_t)g + 1].pos[0] - s->P[2 * (size_t)g].pos[0];
+            if (!f->live[g]) continue;
+            if (r == 0) {
+                q_remove(s, g);
+                f->live[g] = 0;
+                continue;
+            }
+            if (r < 8) len *= 1.0 + (double)(next_rand(x) % 97) / 256.0; /* longer */
+            else if (r < 13) len *= 1.0 - (double)(next_rand(x) % 97) / 256.0; /* shorter */
+            else if (r < 15) len = pick_length(x, mode) / 64.0; /* below everything */
+            /* r == 15: unchanged */
+            set_length(s, g, len);
+            if (!q_update(s, edge_key(s, g))) return -1;
+        }
+    }
+}
+
+static void run_case(uint32_t ne, uint64_t seed, int mode)
+{
+    qfix f;
+    uint64_t x = seed;
+    long bad = -1, pops;
+    if (!fix_init(&f, ne, &x, mode)) {
+        fix_free(&f);
+        TEST_FAIL_AT_("setup failed (out of memory)");
+        return;
+    }
+    pops = drain(&f, &x, mode, &bad);
+    fix_free(&f);
+    if (pops < 0) {
+        TEST_FAIL_AT_("%u edges, seed %llu, mode %d: pop %ld is not the least live key", ne,
+                      (unsigned long long)seed, mode, bad);
+        return;
+    }
+    if (pops < 1) TEST_FAIL_AT_("%u edges: no pops", ne);
+}
+
+/* Small buckets (insertion sort), large ones (radix sort), distinct
+ * lengths and exact ties (pick_length's modes). */
+TEST(pops_come_in_key_order)
+{
+    static const uint32_t sizes[] = {1, 7, 40, 300, 3000};
+    for (size_t i = 0; i < sizeof sizes / sizeof sizes[0]; ++i)
+        for (int mode = 0; mode < 3; ++mode) {
+            run_case(sizes[i], 0x9e3779b97f4a7c15ULL + i * 7919 + (uint64_t)mode, mode);
+            if (mdc_test_g.current_failed) return;
+        }
+}
+
+/* Every edge of one length: one bucket, whose radix sort skips every
+ * length byte and orders by id alone. */
+TEST(one_length_orders_by_id)
+{
+    qfix f;
+    uint64_t x = 12345;
+    uint32_t prev = 0;
+    int first = 1, oom = 0;
+    ASSERT_TRUE(fix_init(&f, 2000, &x, 1));
+    for (uint32_t e = 0; e < f.s.ne; ++e) {
+        set_length(&f.s, e, 1.5);
+        ASSERT_TRUE(q_update(&f.s, edge_key(&f.s, e)));
+    }
+    for (;;) {
+        uint32_t e = q_pop(&f.s, &oom);
+        if (e == NONE) break;
+        if (!first && e <= prev) {
+            fix_free(&f);
+            TEST_FAIL_AT_("edge %u popped after %u", e, prev);
+            return;
+        }
+        prev = e;
+        first = 0;
+    }
+    fix_free(&f);
+    ASSERT_EQ(oom, 0);
+    ASSERT_EQ(prev, 1999);
+}
+
+int main(void)
+{
+    RUN(pops_come_in_key_order);
+    RUN(one_length_orders_by_id);
+    return TEST_FINISH();
+}
