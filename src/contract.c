@@ -506,8 +506,9 @@ static uint32_t q_pop(cstate *s, int *oom)
         s->q.rlen = n;
         s->q.snext[b] = s->q.sprev[b] = (uint32_t)s->ne + b;
         s->q.used[b >> 6] &= ~((uint64_t)1 << (b & 63));
-        /* the next bucket with a list, walked a step per contraction
-         * meanwhile so that its records are near when it comes up */
+        /* the next bucket with a list (looked for within 64 buckets, half
+         * an octave), walked a step per contraction meanwhile so that its
+         * records are near when it comes up */
         s->q.walk = NONE;
         for (uint32_t b2 = b + 1; b2 < NBUCKET && b2 < b + 64; ++b2)
             if (s->q.snext[b2] != (uint32_t)s->ne + b2) {

@@ -10,14 +10,11 @@
  * entry points renamed mdc__contract_A and mdc__contract_B); never by ctest.
  *
  *   ab_contract MESH PAIRS
- *   ab_contract SHAPE PAIRS FACES */
+ * MESH: a file path, raw:PATH or shape:NAME:FACES (bench_mesh). */
+#include "bench_common.h"
 #include "contract.h"
 #include "internal.h"
 #include "mesh.h"
-
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 
 mdc_status mdc__contract_A(const mdc__alloc *al, const mdc_mesh *mesh, const double *q,
                            const mdc__progress *progress, mdc__skel *out, mdc_diag *diag);
@@ -49,37 +46,21 @@ static uint64_t skel_hash(const mdc__skel *s)
     return h;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
 int main(int argc, char **argv)
 {
-    mdc_mesh *m = NULL;
-    mdc_shape *sh = NULL;
+    mdc_mesh *m;
     mdc_diag diag;
+    char label[256];
     mdc__frame fr;
     double *q, ta[MAXPAIRS], tb[MAXPAIRS], r[MAXPAIRS];
     uint64_t ha = 0, hb = 0;
     int n;
     if (argc < 3 || (n = atoi(argv[2])) < 1 || n > MAXPAIRS) {
-        fprintf(stderr, "usage: ab_contract MESH PAIRS | SHAPE PAIRS FACES (PAIRS 1..%d)\n", MAXPAIRS);
+        fprintf(stderr, "usage: ab_contract MESH PAIRS (PAIRS 1..%d)\n", MAXPAIRS);
         return 2;
     }
-    if (argc > 3) {
-        mdc_shape_params sp;
-        MDC_SHAPE_PARAMS_INIT(&sp);
-        sp.target_faces = (size_t)atol(argv[3]);
-        if (mdc_shape_generate(argv[1], &sp, &sh, &diag) ||
-            mdc_mesh_create(sh->positions, MDC_FLOAT64, sh->vertex_count, 0, sh->triangles,
-                            sh->triangle_count, NULL, &m, &diag)) {
-            fprintf(stderr, "ab_contract: %s\n", diag.message);
-            return 1;
-        }
-    } else if (mdc_mesh_read_file(argv[1], MDC_FORMAT_AUTO, NULL, &m, &diag)) {
-        fprintf(stderr, "ab_contract: %s\n", diag.message);
+    if (!(m = bench_mesh(argv[1], label, sizeof label))) {
+        fprintf(stderr, "ab_contract: cannot read or make %s\n", argv[1]);
         return 1;
     }
     q = (double *)malloc((m->nv ? m->nv : 1) * 3 * sizeof(double));
@@ -94,10 +75,10 @@ int main(int argc, char **argv)
             double t0, t1;
             mdc_status st;
             memset(&s, 0, sizeof s);
-            t0 = mdc__now();
+            t0 = bench_now();
             st = use_b ? mdc__contract_B(&m->alloc, m, q, NULL, &s, &diag)
                        : mdc__contract_A(&m->alloc, m, q, NULL, &s, &diag);
-            t1 = mdc__now();
+            t1 = bench_now();
             if (st != MDC_OK) {
                 fprintf(stderr, "ab_contract: %s\n", diag.message);
                 return 1;
@@ -117,13 +98,13 @@ int main(int argc, char **argv)
             r[i] = t[1] / t[0];
         }
     }
-    qsort(ta, (size_t)n, sizeof(double), cmp_double);
-    qsort(tb, (size_t)n, sizeof(double), cmp_double);
-    qsort(r, (size_t)n, sizeof(double), cmp_double);
-    printf("pairs %d  A median %.4f s  B median %.4f s  B/A median %.3f (q1 %.3f, q3 %.3f)  skeletons %s\n",
-           n, ta[n / 2], tb[n / 2], r[n / 2], r[n / 4], r[3 * n / 4], ha == hb ? "same" : "DIFFER");
+    {
+        const double ma = bench_median(ta, n), mb = bench_median(tb, n), mr = bench_median(r, n);
+        /* bench_median sorted r: its quartiles can be read off */
+        printf("%s: pairs %d  A median %.4f s  B median %.4f s  B/A median %.3f (q1 %.3f, q3 %.3f)  skeletons %s\n",
+               label, n, ma, mb, mr, r[n / 4], r[3 * n / 4], ha == hb ? "same" : "DIFFER");
+    }
     free(q);
     mdc_mesh_free(m);
-    if (sh) mdc_shape_free(sh);
     return 0;
 }

@@ -1,9 +1,10 @@
 #!/bin/bash
 # Compares two versions of src/contract.c in one process (see ab_contract.c).
-#   tests/bench/ab_contract.sh BUILD A B MESH PAIRS [FACES]
+#   tests/bench/ab_contract.sh BUILD A B MESH PAIRS
 # BUILD: a configured Release build of this tree (its static library links
 # the rest); A, B: git revisions, or paths to a contract.c; MESH: a mesh
-# file, or a shape name when FACES is given. Example:
+# file, raw:PATH (cleanup off) or shape:NAME:FACES, as in the other
+# benchmarks. Example:
 #   tests/bench/ab_contract.sh build HEAD~1 HEAD /tmp/dragon.obj 8
 set -eu
 [ $# -ge 5 ] || { sed -n 2,9p "$0"; exit 2; }
