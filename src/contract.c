@@ -162,12 +162,13 @@ typedef struct cstate {
     size_t nv, nf, ne;
     size_t bytes, peak;
 
-    vhot *P;          /* P, V and T on 64-byte lines: see track_alloc_lines */
-    vrec *V;
-    cedge *E;
+    vhot *P;          /* P, V, T, E, the bucket sentinels and the first */
+    vrec *V;          /* corner arena share one block (arena_mem), each */
+    cedge *E;         /* part on 64-byte lines: see setup */
     ctri *T;
-    void *P_mem, *V_mem, *T_mem;
-    uint32_t *pool;   /* corner arena */
+    void *arena_mem;
+    uint32_t *pool;   /* corner arena: in arena_mem, or pool_mem once grown */
+    uint32_t *pool_mem;
     size_t pool_size, pool_cap;
     equeue q;
 
@@ -183,26 +184,13 @@ typedef struct cstate {
     size_t ndying, dcap;
 } cstate;
 
-static void *track_alloc(cstate *s, size_t count, size_t size)
+/* Room for count elements of size bytes, rounded up to whole cache lines;
+ * 0 when that overflows. */
+static size_t lines_of(size_t count, size_t size)
 {
-    void *p = mdc__malloc_array(s->al, count ? count : 1, size);
-    if (p) {
-        s->bytes += (count ? count : 1) * size;
-        if (s->bytes > s->peak) s->peak = s->bytes;
-    }
-    return p;
-}
-
-/* A tracked array on cache lines (mdc__malloc_lines): the 16- and
- * 32-byte records never straddle two. *mem gets what is to be freed. */
-static void *track_alloc_lines(cstate *s, size_t count, size_t size, void **mem)
-{
-    void *p = mdc__malloc_lines(s->al, count, size, mem);
-    if (p) {
-        s->bytes += (count ? count : 1) * size + MDC__LINE;
-        if (s->bytes > s->peak) s->peak = s->bytes;
-    }
-    return p;
+    size_t n;
+    if (!mdc__mul_ok(count ? count : 1, size, &n) || n > SIZE_MAX - MDC__LINE) return 0;
+    return (n + MDC__LINE - 1) & ~(size_t)(MDC__LINE - 1);
 }
 
 /* Grows a tracked array from *cap to at least need elements (1.5x). */
@@ -615,18 +603,47 @@ static void pool_compact(cstate *s)
 static int setup(cstate *s, const mdc_mesh *m, const double *q)
 {
     const size_t nv = m->nv, nf = m->nf, ne = m->ne;
-    size_t total = 0;
     s->nv = nv;
     s->nf = nf;
     s->ne = ne;
-    s->P = (vhot *)track_alloc_lines(s, nv, sizeof(vhot), &s->P_mem);
-    s->V = (vrec *)track_alloc_lines(s, nv, sizeof(vrec), &s->V_mem);
-    s->E = (cedge *)track_alloc(s, ne, sizeof(cedge));
-    s->T = (ctri *)track_alloc_lines(s, nf, sizeof(ctri), &s->T_mem);
-    if (!s->P || !s->V || !s->E || !s->T) return 0;
-    s->q.sprev = (uint32_t *)track_alloc(s, NBUCKET, sizeof(uint32_t));
-    s->q.snext = (uint32_t *)track_alloc(s, NBUCKET, sizeof(uint32_t));
-    if (!s->q.sprev || !s->q.snext) return 0;
+    /* One block for the records, the bucket sentinels and the corner
+     * arena, each part on whole cache lines (so the 16- and 32-byte
+     * records never straddle two). The arena holds a block per slot, two
+     * header words and its corners, at most 3 per triangle, plus a quarter
+     * for blocks that grow. The first touches of fresh pages are most of
+     * this setup's time (docs/performance.md), and one block rather than
+     * seven pays fewer: the default allocator's huge-page advice (see
+     * common.c) covers a block of 4 MiB or more, which the mesh's arrays
+     * together reach long before each does; and glibc's malloc keeps one
+     * large freed block for the next call where it gave seven smaller
+     * ones back to the kernel. */
+    {
+        size_t sz[7], total = MDC__LINE, at = 0;
+        unsigned char *base;
+        if (!mdc__mul_ok(nf, 3, &s->pool_cap) || !mdc__add_ok(s->pool_cap, 2 * nv, &s->pool_cap) ||
+            !mdc__add_ok(s->pool_cap, s->pool_cap / 4 + 16, &s->pool_cap))
+            return 0;
+        sz[0] = lines_of(nv, sizeof(vhot));
+        sz[1] = lines_of(nv, sizeof(vrec));
+        sz[2] = lines_of(nf, sizeof(ctri));
+        sz[3] = lines_of(ne, sizeof(cedge));
+        sz[4] = sz[5] = lines_of(NBUCKET, sizeof(uint32_t));
+        sz[6] = lines_of(s->pool_cap, sizeof(uint32_t));
+        for (int i = 0; i < 7; ++i)
+            if (!sz[i] || !mdc__add_ok(total, sz[i], &total)) return 0;
+        s->arena_mem = mdc__malloc(s->al, total);
+        if (!s->arena_mem) return 0;
+        s->bytes += total;
+        if (s->bytes > s->peak) s->peak = s->bytes;
+        base = (unsigned char *)(((uintptr_t)s->arena_mem + MDC__LINE - 1) & ~(uintptr_t)(MDC__LINE - 1));
+        s->P = (vhot *)(void *)(base + at);
+        s->V = (vrec *)(void *)(base + (at += sz[0]));
+        s->T = (ctri *)(void *)(base + (at += sz[1]));
+        s->E = (cedge *)(void *)(base + (at += sz[2]));
+        s->q.sprev = (uint32_t *)(void *)(base + (at += sz[3]));
+        s->q.snext = (uint32_t *)(void *)(base + (at += sz[4]));
+        s->pool = (uint32_t *)(void *)(base + (at += sz[5]));
+    }
     for (uint32_t b = 0; b < NBUCKET; ++b) s->q.sprev[b] = s->q.snext[b] = (uint32_t)ne + b;
     memset(s->q.used, 0, sizeof s->q.used);
     s->q.limit = 0;
@@ -665,10 +682,6 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
         }
     }
     /* one block per slot, in slot order, sized to its corners */
-    for (size_t v = 0; v < nv; ++v) total += 2 + (size_t)s->V[v].ccnt;
-    s->pool_cap = total + total / 4 + 16;
-    s->pool = (uint32_t *)track_alloc(s, s->pool_cap, sizeof(uint32_t));
-    if (!s->pool) return 0;
     s->pool_size = 0;
     for (size_t v = 0; v < nv; ++v) {
         s->pool[s->pool_size] = (uint32_t)v;
@@ -886,11 +899,20 @@ static long contract_edge(cstate *s, uint32_t e0)
                     size_t nc = s->pool_cap + s->pool_cap / 2;
                     uint32_t *p;
                     if (nc < s->pool_size + need) nc = s->pool_size + need;
-                    p = (uint32_t *)mdc__realloc_array(s->al, s->pool, nc, sizeof(uint32_t));
-                    if (!p) return -1;
-                    s->bytes += (nc - s->pool_cap) * sizeof(uint32_t);
+                    if (s->pool_mem) {
+                        p = (uint32_t *)mdc__realloc_array(s->al, s->pool_mem, nc, sizeof(uint32_t));
+                        if (!p) return -1;
+                        s->bytes += (nc - s->pool_cap) * sizeof(uint32_t);
+                    } else {
+                        /* the first growth moves the arena out of the
+                         * shared block, whose room stays unused */
+                        p = (uint32_t *)mdc__malloc_array(s->al, nc, sizeof(uint32_t));
+                        if (!p) return -1;
+                        memcpy(p, s->pool, s->pool_size * sizeof(uint32_t));
+                        s->bytes += nc * sizeof(uint32_t);
+                    }
                     if (s->bytes > s->peak) s->peak = s->bytes;
-                    s->pool = p;
+                    s->pool = s->pool_mem = p;
                     s->pool_cap = nc;
                 }
             }
@@ -975,8 +997,8 @@ static long contract_edge(cstate *s, uint32_t e0)
 static void state_free(cstate *s)
 {
     const mdc__alloc *al = s->al;
-    void *arrays[] = {s->P_mem, s->V_mem, s->E, s->T_mem,     s->pool,    s->npos,    s->npart,
-                      s->sk, s->vv,    s->vnext, s->dying, s->q.key,   s->q.sprev, s->q.snext, s->q.run, s->q.tmp};
+    void *arrays[] = {s->arena_mem, s->pool_mem, s->npos, s->npart, s->sk,    s->vv,
+                      s->vnext,     s->dying,    s->q.key, s->q.run, s->q.tmp};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i) mdc__free(al, arrays[i]);
 }
 
