@@ -34,8 +34,9 @@
  * bucketed by the top bits of the length's float representation (a bucket
  * spans 1/128 of an octave). Every edge above a moving limit sits in an
  * intrusive list of its bucket, where an update is an O(1) unlink and link,
- * and nothing at all when the new key stays in the edge's bucket (the
- * bucket's keys are computed afresh when it comes up). When the edges
+ * and only a store of the key into the edge record when the new key stays
+ * in the edge's bucket (the record keeps its key's float bits, so the
+ * bucket's keys need no positions when it comes up). When the edges
  * below the limit are used up, the next non-empty bucket comes up: its
  * keys are sorted (radix, O(n)) into a run, and the limit moves past it.
  * An edge of the run whose key changes leaves it for a small indexed 4-ary
@@ -106,8 +107,9 @@ typedef struct cedge {
     uint32_t v[2];  /* slots; v[0] is the target edge once merged */
     uint32_t ls;    /* live triangles (low 30 bits) and state (top 2) */
     uint32_t aux;   /* HAS_ATL once some triangle's ATL leads here, and the
-                     * bucket while listed; at the end, the skeletal edge's
-                     * index */
+                     * bits of the length's float while listed or in the
+                     * run (their top bits are the bucket); at the end, the
+                     * skeletal edge's index */
     uint32_t qa;    /* queue: heap slot, or previous in the bucket list */
     uint32_t qb;    /* queue: Q_HEAP, or next in the bucket list */
 } cedge;
@@ -116,7 +118,8 @@ typedef struct cedge {
 #define Q_RUN 0xfffffffdu /* qa: index in the run */
 #define Q_OUT 0xfffffffcu /* popped, or removed from the run */
 #define HAS_ATL 0x80000000u
-#define AUX_BUCKET(E) ((E).aux & 0xffffu)
+#define KEY_BITS 0x7fffffffu /* aux: the length's float bits (sign bit 0) */
+#define AUX_BUCKET(E) (((E).aux & KEY_BITS) >> (QSHIFT - 32))
 #define QSHIFT 48 /* bucket = key >> QSHIFT: exponent and 7 mantissa bits */
 #define NBUCKET (1u << 15)
 
@@ -252,12 +255,15 @@ static void q_set_prev(cstate *s, uint32_t id, uint32_t x)
     else s->q.sprev[id - s->ne] = x;
 }
 
-static void q_link(cstate *s, uint32_t e, uint32_t b)
+/* Lists edge e = (uint32_t)k under key k in its bucket, which is at or
+ * above the limit. */
+static void q_link(cstate *s, uint64_t k)
 {
+    uint32_t e = (uint32_t)k, b = (uint32_t)(k >> QSHIFT);
     uint32_t sent = (uint32_t)s->ne + b, nx = s->q.snext[b];
     s->E[e].qa = sent;
     s->E[e].qb = nx;
-    s->E[e].aux = (s->E[e].aux & HAS_ATL) | b;
+    s->E[e].aux = (s->E[e].aux & HAS_ATL) | (uint32_t)(k >> 32);
     q_set_prev(s, nx, e);
     s->q.snext[b] = e;
     s->q.used[b >> 6] |= (uint64_t)1 << (b & 63);
@@ -343,7 +349,7 @@ static int q_insert(cstate *s, uint64_t k)
 {
     uint32_t b = (uint32_t)(k >> QSHIFT);
     if (b < s->q.limit) return h_push(s, k);
-    q_link(s, (uint32_t)k, b);
+    q_link(s, k);
     return 1;
 }
 
@@ -363,7 +369,7 @@ static int q_update(cstate *s, uint64_t k)
         uint64_t old;
         if (b >= s->q.limit) {
             h_remove(s, e);
-            q_link(s, e, b);
+            q_link(s, k);
             return 1;
         }
         i = s->E[e].qa;
@@ -376,17 +382,20 @@ static int q_update(cstate *s, uint64_t k)
     if (s->E[e].qb == Q_RUN) {
         /* the run's order is fixed: an edge whose key changed leaves it
          * (its entry is skipped) for the heap or its bucket's list */
-        if (s->q.run[s->E[e].qa] == k) return 1;
+        if ((s->E[e].aux & KEY_BITS) == (uint32_t)(k >> 32)) return 1;
         if (b < s->q.limit) return h_push(s, k);
-        q_link(s, e, b);
+        q_link(s, k);
         return 1;
     }
-    /* a listed edge whose key stays in its bucket stays where it is: the
-     * bucket's edges get their keys afresh when it is moved to the heap */
-    if (b == AUX_BUCKET(s->E[e])) return 1;
+    /* a listed edge whose key stays in its bucket stays where it is, with
+     * its key kept in aux for when the bucket comes up */
+    if (b == AUX_BUCKET(s->E[e])) {
+        s->E[e].aux = (s->E[e].aux & HAS_ATL) | (uint32_t)(k >> 32);
+        return 1;
+    }
     q_unlink(s, e);
     if (b < s->q.limit) return h_push(s, k);
-    q_link(s, e, b);
+    q_link(s, k);
     return 1;
 }
 
@@ -473,7 +482,7 @@ static uint32_t q_pop(cstate *s, int *oom)
             ++b;
         }
         s->q.limit = b + 1;
-        /* its edges, with their keys afresh, become the run */
+        /* its edges, with the keys kept in aux, become the run */
         for (uint32_t e = s->q.snext[b]; e != (uint32_t)s->ne + b; e = s->E[e].qb) {
             if (n == s->q.rcap) {
                 if (!track_grow(s, (void **)&s->q.run, &s->q.rcap, n + 1, sizeof(uint64_t)) ||
@@ -482,7 +491,7 @@ static uint32_t q_pop(cstate *s, int *oom)
                     return NONE;
                 }
             }
-            s->q.run[n++] = edge_key(s, e);
+            s->q.run[n++] = (uint64_t)(s->E[e].aux & KEY_BITS) << 32 | e;
         }
         sort_keys(s->q.run, s->q.tmp, n);
         for (size_t i = 0; i < n; ++i) {
@@ -749,12 +758,7 @@ static void prefetch_ahead(cstate *s)
     if (s->q.walk < s->ne) {
         /* asked for a contraction ago; the walk ends at the list's
          * sentinel, or where an edge that left the list leads */
-        const cedge *E = &s->E[s->q.walk];
-        uint32_t nx = E->qb;
-        if (EDGE_STATE(*E) == EDGE_LIVE) {
-            PREFETCH(&s->P[E->v[0]]);
-            PREFETCH(&s->P[E->v[1]]);
-        }
+        uint32_t nx = s->E[s->q.walk].qb;
         if (nx < s->ne) PREFETCH(&s->E[nx]);
         s->q.walk = nx;
     }
