@@ -25,3 +25,18 @@ endforeach()
 # ---- parameter sensitivity (issue 6's defaults) ----
 mdc_add_bench(params)
 target_compile_definitions(bench_params PRIVATE MDC_BENCH_SHARED="${MDC_BENCH_SHARED}")
+
+# ---- against meshoptimizer's simplifier (issue 4's goal), when it is there
+# (Debian: libmeshoptimizer-dev); a test-only tool, never linked into the
+# library ----
+find_path(MDC_MESHOPT_INCLUDE meshoptimizer.h)
+find_library(MDC_MESHOPT_LIB meshoptimizer)
+if(MDC_MESHOPT_INCLUDE AND MDC_MESHOPT_LIB)
+  mdc_add_bench(meshopt)
+  target_include_directories(bench_meshopt PRIVATE ${MDC_MESHOPT_INCLUDE})
+  target_link_libraries(bench_meshopt PRIVATE ${MDC_MESHOPT_LIB})
+  target_compile_definitions(bench_meshopt PRIVATE MDC_BENCH_SHARED="${MDC_BENCH_SHARED}")
+  target_compile_options(bench_meshopt PRIVATE ${MDC_WARNINGS})
+else()
+  message(STATUS "meshoptimizer not found: bench_meshopt is not built")
+endif()
