@@ -802,7 +802,7 @@ static long contract_edge(cstate *s, uint32_t e0)
     /* the spokes and neighbours, whose triangle records the pipeline
      * asked for a contraction ago (asking a contraction ahead for these
      * too gained nothing: the walk cost what it saved) */
-    for (int j = 0; j < 2; ++j) prefetch_spokes(s, j ? v : u);
+    prefetch_spokes(s, v);
 
     /* 1. virtual edges: a frozen endpoint stays, the mesh goes on with w */
     if (s->V[u].node != NONE) {
@@ -828,6 +828,7 @@ static long contract_edge(cstate *s, uint32_t e0)
         const ctri *T = &s->T[t];
         if (T->dead) continue;
         s->pool[ub + n++] = c;
+        PREFETCH(&s->E[T->e[k]]);
         s->P[T->v[k1]].mark = T->e[k];
         s->P[T->v[k2]].mark = T->e[k2];
     }
