@@ -225,9 +225,11 @@ static uint32_t ring_join(uint32_t *next, uint32_t a, uint32_t b)
     return b;
 }
 
-static uint64_t edge_key(const cstate *s, uint32_t e)
+/* The key of edge e between positions a and b: its length, and e. The
+ * order of a and b does not matter, bit for bit (a difference only changes
+ * sign). */
+static uint64_t key_of(const double *a, const double *b, uint32_t e)
 {
-    const double *a = s->P[s->E[e].v[0]].pos, *b = s->P[s->E[e].v[1]].pos;
     double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
     /* a nonnegative float's bits order like its value; rounding the length
      * to float makes near-equal lengths (rounding noise of rotated or
@@ -239,6 +241,11 @@ static uint64_t edge_key(const cstate *s, uint32_t e)
     if (!(len <= FLT_MAX)) len = FLT_MAX;
     memcpy(&bits, &len, sizeof bits);
     return ((uint64_t)bits << 32) | e;
+}
+
+static uint64_t edge_key(const cstate *s, uint32_t e)
+{
+    return key_of(s->P[s->E[e].v[0]].pos, s->P[s->E[e].v[1]].pos, e);
 }
 
 /* ---- the edge queue ------------------------------------------------------ */
@@ -788,6 +795,7 @@ static long contract_edge(cstate *s, uint32_t e0)
 {
     uint32_t a = s->E[e0].v[0], b = s->E[e0].v[1], u, v;
     uint32_t kept = 0, ub, vb, n;
+    const double *pu;
     long died = 0;
 
     /* the slot whose corners move is the one with fewer of them */
@@ -964,8 +972,10 @@ static long contract_edge(cstate *s, uint32_t e0)
     }
 
     /* 6. u's live edges get their new lengths (each neighbour once: its
-     * mark is cleared when seen) */
+     * mark is cleared when seen); the spokes of a live triangle at u, in
+     * corner k, are (u, corner k+1) and (corner k-1, u) */
     ub = s->V[u].cbeg;
+    pu = s->P[u].pos;
     for (uint32_t i = 0; i < s->V[u].ccnt; ++i) {
         uint32_t c = s->pool[ub + i], t = CORNER_TRI(c), k = CORNER_K(c);
         uint32_t k1 = NEXT3(k), k2 = PREV3(k);
@@ -976,11 +986,11 @@ static long contract_edge(cstate *s, uint32_t e0)
         x2 = T->v[k2];
         if (s->P[x1].mark != NONE) {
             s->P[x1].mark = NONE;
-            if (!q_update(s, edge_key(s, T->e[k]))) return -1;
+            if (!q_update(s, key_of(pu, s->P[x1].pos, T->e[k]))) return -1;
         }
         if (s->P[x2].mark != NONE) {
             s->P[x2].mark = NONE;
-            if (!q_update(s, edge_key(s, T->e[k2]))) return -1;
+            if (!q_update(s, key_of(pu, s->P[x2].pos, T->e[k2]))) return -1;
         }
     }
 
