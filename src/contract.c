@@ -172,7 +172,7 @@ typedef struct cstate {
     void *arena_mem;
     uint32_t *pool;   /* corner arena: in arena_mem, or pool_mem once grown */
     uint32_t *pool_mem;
-    size_t pool_size, pool_cap;
+    size_t pool_size, pool_cap, pool_grows;
     equeue q;
 
     double *npos;     /* nodes */
@@ -185,6 +185,8 @@ typedef struct cstate {
     size_t nvv, vcap;
     dying_rec *dying; /* scratch: merged edges of the dying triangles */
     size_t ndying, dcap;
+    unsigned slack;   /* the first corner arena has 1/slack room to grow
+                         (0: none at all; 4 but in tests) */
 } cstate;
 
 /* Room for count elements of size bytes, rounded up to whole cache lines;
@@ -637,7 +639,7 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
         size_t sz[7], total = MDC__LINE, at = 0;
         unsigned char *base;
         if (!mdc__mul_ok(nf, 3, &s->pool_cap) || !mdc__add_ok(s->pool_cap, 2 * nv, &s->pool_cap) ||
-            !mdc__add_ok(s->pool_cap, s->pool_cap / 4 + 16, &s->pool_cap))
+            !mdc__add_ok(s->pool_cap, s->slack ? s->pool_cap / s->slack + 16 : 0, &s->pool_cap))
             return 0;
         sz[0] = lines_of(nv, sizeof(vhot));
         sz[1] = lines_of(nv, sizeof(vrec));
@@ -926,6 +928,7 @@ static long contract_edge(cstate *s, uint32_t e0)
                     }
                     if (s->bytes > s->peak) s->peak = s->bytes;
                     s->pool = s->pool_mem = p;
+                    s->pool_grows++;
                     s->pool_cap = nc;
                 }
             }
@@ -1355,8 +1358,13 @@ done:
     return ok;
 }
 
-mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *q,
-                         const mdc__progress *progress, mdc__skel *out, mdc_diag *diag)
+/* mdc__contract, with the first corner arena's room to grow (slack) as a
+ * parameter: the output does not depend on it, which a test checks with
+ * none at all, where every block that grows makes the arena compact and
+ * grow too. */
+static mdc_status contract_run(const mdc__alloc *al, const mdc_mesh *m, const double *q,
+                               const mdc__progress *progress, mdc__skel *out, mdc_diag *diag,
+                               unsigned slack)
 {
     cstate s;
     mdc__skel r;
@@ -1368,6 +1376,7 @@ mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *
     memset(&s, 0, sizeof s);
     memset(&r, 0, sizeof r);
     s.al = al;
+    s.slack = slack;
     if (m->nf > LIVE_MASK) {
         /* an edge's live-triangle count must fit its 30 bits */
         return mdc__fail_simple(diag, MDC_ERROR_LIMIT_EXCEEDED,
@@ -1453,6 +1462,7 @@ mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *
         r.ev[2 * (s.nsk + i) + 1] = s.vv[2 * i + 1];
     }
     r.peak_bytes = s.peak;
+    r.arena_grows = s.pool_grows;
     state_free(&s);
     memset(&s, 0, sizeof s);
     s.al = al;
@@ -1486,4 +1496,10 @@ fail:
     if (st == MDC_ERROR_CANCELLED)
         return mdc__fail_simple(diag, st, "cancelled during contraction");
     return mdc__fail_simple(diag, st, "out of memory during contraction");
+}
+
+mdc_status mdc__contract(const mdc__alloc *al, const mdc_mesh *m, const double *q,
+                         const mdc__progress *progress, mdc__skel *out, mdc_diag *diag)
+{
+    return contract_run(al, m, q, progress, out, diag, 4);
 }

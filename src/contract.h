@@ -23,6 +23,7 @@ typedef struct mdc__skel {
     double *atl_area;   /* ne: surface area of each ATL */
     uint64_t contractions;
     size_t peak_bytes;  /* working memory the stage held at its peak */
+    size_t arena_grows; /* times the corner arena had to grow (tests) */
 } mdc__skel;
 
 typedef struct mdc__progress {

@@ -2,11 +2,16 @@
  * run, the heap, the walk ahead), driven directly: under random updates,
  * removals and pops, every pop must be the live edge of least key, which
  * a plain scan over all edges finds. The skeleton tests see the queue only
- * through its results; this test sees its order.
+ * through its results; this test sees its order. It also runs whole
+ * contractions with no room for the corner arena to grow, so that its
+ * compaction and growth (which the library's room makes rare) run on
+ * every mesh, and checks that the skeleton comes out bit for bit the same.
  *
  * The file includes contract.c to reach its static functions; it then
  * defines mdc__contract itself, so the library's copy is not linked. */
 #include "contract.c"
+
+#include "meshdecomp/meshdecomp_experimental.h"
 
 #include "test.h"
 
@@ -199,9 +204,90 @@ TEST(one_length_orders_by_id)
     ASSERT_EQ(prev, 1999);
 }
 
+/* Runs the contraction of m with the library's arena room and with none;
+ * the two skeletons must be equal bit for bit, and the second must have
+ * grown its arena. Returns 0 after reporting a failure. */
+static int same_without_room(const char *what, const mdc_mesh *m)
+{
+    mdc__alloc al;
+    mdc__frame fr;
+    mdc__skel a, b;
+    double *q = (double *)malloc((m->nv ? m->nv : 1) * 3 * sizeof(double));
+    int ok = 0;
+    memset(&a, 0, sizeof a);
+    memset(&b, 0, sizeof b);
+    if (!q || !mdc__alloc_init(&al, NULL)) goto done;
+    mdc__frame_of(m->pos, m->nv, &fr);
+    for (size_t v = 0; v < m->nv; ++v) mdc__frame_apply(&fr, m->pos + 3 * v, q + 3 * v);
+    if (contract_run(&al, m, q, NULL, &a, NULL, 4) != MDC_OK || contract_run(&al, m, q, NULL, &b, NULL, 0) != MDC_OK) {
+        TEST_FAIL_AT_("%s: contraction failed", what);
+        goto done;
+    }
+    if (b.arena_grows == 0) {
+        TEST_FAIL_AT_("%s: with no room, the arena never grew", what);
+        goto done;
+    }
+    if (a.nn != b.nn || a.ne != b.ne || a.nskel != b.nskel || a.contractions != b.contractions ||
+        memcmp(a.npos, b.npos, a.nn * 3 * sizeof(double)) != 0 ||
+        memcmp(a.npart, b.npart, a.nn * sizeof(uint32_t)) != 0 ||
+        memcmp(a.ev, b.ev, a.ne * 2 * sizeof(uint32_t)) != 0 ||
+        memcmp(a.atl_off, b.atl_off, (a.ne + 1) * sizeof(uint32_t)) != 0 ||
+        memcmp(a.atl, b.atl, a.atl_off[a.ne] * sizeof(uint32_t)) != 0 ||
+        memcmp(a.tri_edge, b.tri_edge, m->nf * sizeof(uint32_t)) != 0 ||
+        memcmp(a.atl_area, b.atl_area, a.ne * sizeof(double)) != 0) {
+        TEST_FAIL_AT_("%s: the skeleton depends on the arena's room (%zu grows)", what, b.arena_grows);
+        goto done;
+    }
+    ok = 1;
+done:
+    mdc__skel_free(&al, &a);
+    mdc__skel_free(&al, &b);
+    free(q);
+    return ok;
+}
+
+/* Synthetic shapes and the meshes in data/. */
+TEST(arena_room_changes_nothing)
+{
+    static const char *shapes[] = {"capsule", "jack6", "table", "animal", "hand", "torus", "genus2"};
+    static const char *files[] = {"cow.obj", "hand.obj", "elephant.obj", "fandisk.obj", "cactus.obj"};
+    char path[1024];
+    for (size_t i = 0; i < sizeof shapes / sizeof shapes[0]; ++i) {
+        mdc_shape_params sp;
+        mdc_shape *sh = NULL;
+        mdc_mesh *m = NULL;
+        MDC_SHAPE_PARAMS_INIT(&sp);
+        sp.target_faces = 6000;
+        ASSERT_EQ(mdc_shape_generate(shapes[i], &sp, &sh, NULL), MDC_OK);
+        if (mdc_mesh_create(sh->positions, MDC_FLOAT64, sh->vertex_count, 3 * sizeof(double), sh->triangles,
+                            sh->triangle_count, NULL, &m, NULL) != MDC_OK) {
+            mdc_shape_free(sh);
+            TEST_FAIL_AT_("%s: mesh not made", shapes[i]);
+            return;
+        }
+        mdc_shape_free(sh);
+        if (!same_without_room(shapes[i], m)) {
+            mdc_mesh_free(m);
+            return;
+        }
+        mdc_mesh_free(m);
+    }
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; ++i) {
+        mdc_mesh *m = NULL;
+        snprintf(path, sizeof path, "%s/%s", MDC_TEST_DATA_DIR, files[i]);
+        ASSERT_EQ(mdc_mesh_read_file(path, MDC_FORMAT_AUTO, NULL, &m, NULL), MDC_OK);
+        if (!same_without_room(files[i], m)) {
+            mdc_mesh_free(m);
+            return;
+        }
+        mdc_mesh_free(m);
+    }
+}
+
 int main(void)
 {
     RUN(pops_come_in_key_order);
     RUN(one_length_orders_by_id);
+    RUN(arena_room_changes_nothing);
     return TEST_FINISH();
 }
