@@ -12,6 +12,7 @@
  *   ab_contract MESH PAIRS
  * MESH: a file path, raw:PATH or shape:NAME:FACES (bench_mesh). */
 #include "bench_common.h"
+#include "bench_stage.h"
 #include "contract.h"
 #include "internal.h"
 #include "mesh.h"
@@ -51,7 +52,6 @@ int main(int argc, char **argv)
     mdc_mesh *m;
     mdc_diag diag;
     char label[256];
-    mdc__frame fr;
     double *q, ta[MAXPAIRS], tb[MAXPAIRS], r[MAXPAIRS];
     uint64_t ha = 0, hb = 0;
     int n;
@@ -63,10 +63,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "ab_contract: cannot read or make %s\n", argv[1]);
         return 1;
     }
-    q = (double *)malloc((m->nv ? m->nv : 1) * 3 * sizeof(double));
-    if (!q) return 1;
-    mdc__frame_of(m->pos, m->nv, &fr);
-    for (size_t v = 0; v < m->nv; ++v) mdc__frame_apply(&fr, m->pos + 3 * v, q + 3 * v);
+    if (!(q = bench_stage_positions(m))) return 1;
     for (int i = -1; i < n; ++i) {
         double t[2];
         for (int j = 0; j < 2; ++j) {

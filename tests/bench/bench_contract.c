@@ -17,6 +17,7 @@
  * more run with a counting allocator gives the stage's peak working
  * memory, in bytes/face. */
 #include "bench_common.h"
+#include "bench_stage.h"
 
 #include "contract.h"
 
@@ -39,17 +40,16 @@ int main(int argc, char **argv)
         mdc_mesh *m = bench_mesh(inputs[i], label, sizeof label);
         double t[MAX_RUNS], med, first, *q;
         size_t nf, peak = 0, edges = 0;
-        mdc__frame fr;
         mdc__alloc al;
         if (!m) {
             printf("%-22s (missing, skipped)\n", inputs[i]);
             continue;
         }
         nf = mdc_mesh_triangle_count(m);
-        q = (double *)malloc(mdc_mesh_vertex_count(m) * 3 * sizeof(double));
-        mdc__frame_of(mdc_mesh_positions(m), mdc_mesh_vertex_count(m), &fr);
-        for (size_t v = 0; v < mdc_mesh_vertex_count(m); ++v)
-            mdc__frame_apply(&fr, mdc_mesh_positions(m) + 3 * v, q + 3 * v);
+        if (!(q = bench_stage_positions(m))) {
+            printf("%-22s out of memory\n", label);
+            return 1;
+        }
         for (int r = 0; r <= runs; ++r) {
             bench_counter c;
             mdc_allocator a = bench_allocator(&c);

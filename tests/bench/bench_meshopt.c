@@ -27,6 +27,7 @@
 #include <meshoptimizer.h>
 
 #include "bench_common.h"
+#include "bench_stage.h"
 #include "contract.h"
 
 #define MAX_PAIRS 200
@@ -49,7 +50,6 @@ int main(int argc, char **argv)
         size_t nf, nv, left = 0;
         unsigned int *idx, *dst;
         float *fpos;
-        mdc__frame fr;
         mdc__alloc al;
         if (!m) {
             printf("%-22s (missing, skipped)\n", inputs[i]);
@@ -57,7 +57,7 @@ int main(int argc, char **argv)
         }
         nf = mdc_mesh_triangle_count(m);
         nv = mdc_mesh_vertex_count(m);
-        q = (double *)malloc((nv ? nv : 1) * 3 * sizeof(double));
+        q = bench_stage_positions(m);
         fpos = (float *)malloc((nv ? nv : 1) * 3 * sizeof(float));
         idx = (unsigned int *)malloc((nf ? nf : 1) * 3 * sizeof(unsigned int));
         dst = (unsigned int *)malloc((nf ? nf : 1) * 3 * sizeof(unsigned int));
@@ -65,11 +65,7 @@ int main(int argc, char **argv)
             printf("%-22s out of memory\n", label);
             return 1;
         }
-        mdc__frame_of(mdc_mesh_positions(m), nv, &fr);
-        for (size_t v = 0; v < nv; ++v) {
-            mdc__frame_apply(&fr, mdc_mesh_positions(m) + 3 * v, q + 3 * v);
-            for (int k = 0; k < 3; ++k) fpos[3 * v + (size_t)k] = (float)mdc_mesh_positions(m)[3 * v + (size_t)k];
-        }
+        for (size_t v = 0; v < 3 * nv; ++v) fpos[v] = (float)mdc_mesh_positions(m)[v];
         for (size_t t = 0; t < 3 * nf; ++t) idx[t] = mdc_mesh_triangles(m)[t];
         mdc__alloc_init(&al, NULL);
         for (int p = -1; p < pairs; ++p) {
