@@ -621,6 +621,7 @@ static void pool_compact(cstate *s)
 static int setup(cstate *s, const mdc_mesh *m, const double *q)
 {
     const size_t nv = m->nv, nf = m->nf, ne = m->ne;
+    size_t ninvalid = 0;
     s->nv = nv;
     s->nf = nf;
     s->ne = ne;
@@ -666,20 +667,6 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
     memset(s->q.used, 0, sizeof s->q.used);
     s->q.limit = 0;
 
-    for (size_t v = 0; v < nv; ++v) {
-        vrec *r = &s->V[v];
-        memcpy(s->P[v].pos, q + 3 * v, sizeof s->P[v].pos);
-        s->P[v].mark = NONE;
-        s->P[v].part = 0;
-        r->cbeg = r->ccnt = 0;
-        r->node = r->vpend = NONE;
-    }
-    for (size_t e = 0; e < ne; ++e) {
-        s->E[e].v[0] = m->edge_v[2 * e];
-        s->E[e].v[1] = m->edge_v[2 * e + 1];
-        s->E[e].ls = 0;
-        s->E[e].aux = 0;
-    }
     /* Triangles with a repeated vertex (only in uncleaned meshes) have no
      * area and no edge of their own to collapse onto: they stay out. */
     for (size_t t = 0; t < nf; ++t) {
@@ -692,13 +679,38 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
         }
         T->anext = NONE;
         T->dead = (uint32_t)!valid;
-        if (!valid) continue;
-        for (int k = 0; k < 3; ++k) {
-            s->V[tv[k]].ccnt++; /* counted here, filled below */
-            s->P[tv[k]].part = m->face_part[t];
-            s->E[T->e[k]].ls++;
-        }
+        ninvalid += !valid;
     }
+    /* A slot's corners and an edge's live triangles are its lists' lengths
+     * in the mesh's adjacency, and a slot's part is its last triangle's;
+     * only when some triangle stays out are they counted triangle by
+     * triangle (random updates, which the adjacency saves). */
+    for (size_t v = 0; v < nv; ++v) {
+        vrec *r = &s->V[v];
+        const uint32_t f0 = m->vert_face_off[v], f1 = m->vert_face_off[v + 1];
+        memcpy(s->P[v].pos, q + 3 * v, sizeof s->P[v].pos);
+        s->P[v].mark = NONE;
+        s->P[v].part = ninvalid == 0 && f1 > f0 ? m->face_part[m->vert_face[f1 - 1]] : 0;
+        r->cbeg = 0;
+        r->ccnt = ninvalid == 0 ? f1 - f0 : 0;
+        r->node = r->vpend = NONE;
+    }
+    for (size_t e = 0; e < ne; ++e) {
+        s->E[e].v[0] = m->edge_v[2 * e];
+        s->E[e].v[1] = m->edge_v[2 * e + 1];
+        s->E[e].ls = ninvalid == 0 ? m->edge_face_off[e + 1] - m->edge_face_off[e] : 0;
+        s->E[e].aux = 0;
+    }
+    if (ninvalid > 0)
+        for (size_t t = 0; t < nf; ++t) {
+            const ctri *T = &s->T[t];
+            if (T->dead) continue;
+            for (int k = 0; k < 3; ++k) {
+                s->V[T->v[k]].ccnt++; /* counted here, filled below */
+                s->P[T->v[k]].part = m->face_part[t];
+                s->E[T->e[k]].ls++;
+            }
+        }
     /* one block per slot, in slot order, sized to its corners */
     s->pool_size = 0;
     for (size_t v = 0; v < nv; ++v) {
