@@ -11,6 +11,7 @@
  * defines mdc__contract itself, so the library's copy is not linked. */
 #include "contract.c"
 
+#include "bench/bench_stage.h"
 #include "meshdecomp/meshdecomp_experimental.h"
 
 #include "test.h"
@@ -210,15 +211,12 @@ TEST(one_length_orders_by_id)
 static int same_without_room(const char *what, const mdc_mesh *m)
 {
     mdc__alloc al;
-    mdc__frame fr;
     mdc__skel a, b;
-    double *q = (double *)malloc((m->nv ? m->nv : 1) * 3 * sizeof(double));
+    double *q = bench_stage_positions(m);
     int ok = 0;
     memset(&a, 0, sizeof a);
     memset(&b, 0, sizeof b);
     if (!q || !mdc__alloc_init(&al, NULL)) goto done;
-    mdc__frame_of(m->pos, m->nv, &fr);
-    for (size_t v = 0; v < m->nv; ++v) mdc__frame_apply(&fr, m->pos + 3 * v, q + 3 * v);
     if (contract_run(&al, m, q, NULL, &a, NULL, 4) != MDC_OK || contract_run(&al, m, q, NULL, &b, NULL, 0) != MDC_OK) {
         TEST_FAIL_AT_("%s: contraction failed", what);
         goto done;

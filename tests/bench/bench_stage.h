@@ -1,6 +1,6 @@
-/* For the benchmarks that call the contraction stage itself
- * (bench_contract, bench_meshopt, ab_contract): the mesh's positions in
- * the normalized frame the pipeline gives the stage. */
+/* For the programs that call the contraction stage itself (bench_contract,
+ * bench_meshopt, ab_contract and the test contract_queue): the mesh's
+ * positions in the normalized frame the pipeline gives the stage. */
 #ifndef MDC_BENCH_STAGE_H
 #define MDC_BENCH_STAGE_H
 
