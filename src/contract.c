@@ -32,26 +32,33 @@
  *
  * The queue. Lengths leave the queue in nearly increasing order, so it is
  * bucketed by the top bits of the length's float representation (a bucket
- * spans 1/128 of an octave). Every edge above a moving limit sits in an
- * intrusive list of its bucket, where an update is an O(1) unlink and link,
- * and only a store of the key into the edge record when the new key stays
- * in the edge's bucket (the record keeps its key's float bits, so the
- * bucket's keys need no positions when it comes up). When the edges
- * below the limit are used up, the next non-empty bucket comes up: its
- * keys are sorted (radix, O(n)) into a run, and the limit moves past it.
- * An edge of the run whose key changes leaves it for a small indexed 4-ary
- * heap, which also takes edges that get a key below the limit; a pop takes
- * the lesser of the run's and the heap's heads. The order is exactly that
- * of one heap over all edges: every edge in a list lies in a bucket at or
- * above the limit, above every key in the run and the heap.
+ * spans 1/128 of an octave). Every edge above a moving limit is listed in
+ * its bucket: the bucket holds its id among its entries, in chunks, and
+ * the edge record keeps its key's float bits. Nothing is ever unlinked. An
+ * update whose key stays in the edge's bucket only stores the key; one
+ * whose key moves appends the id to the new bucket and leaves a stale
+ * entry behind (an entry is live when its edge is still listed, in that
+ * bucket). So an update costs O(1) and writes no record but the edge's
+ * own, where a linked list wrote its two neighbours' (random lines). When
+ * the edges below the limit are used up, the next non-empty bucket comes
+ * up: its live entries, with their keys, are sorted (radix, O(n)) into a
+ * run, and the limit moves past it; each entry is looked at once. An edge
+ * of the run whose key changes leaves it for a small 4-ary heap, which
+ * also takes edges that get a key below the limit; the heap is lazy too
+ * (a key change pushes a new entry, and a popped entry whose edge is no
+ * longer in the heap under that key is skipped). A pop takes the lesser
+ * of the run's and the heap's heads. The order is exactly that of one heap
+ * over all edges: every listed edge lies in a bucket at or above the
+ * limit, above every key in the run and the heap. Entries number the
+ * edges plus the updates, O(n) for bounded degree, so the run stays
+ * O(n log n).
  *
  * Memory, not arithmetic, bounds the loop: the shortest edge of the mesh
  * can be anywhere. Because the run is sorted, the next few contractions
  * are known (all but about 4% of the pops on the dragon come from the
  * run), so their loads go in a pipeline, one stage per contraction (see
- * prefetch_ahead); and the next bucket's list is walked ahead, a step per
- * contraction, so that its refill, which must follow the links one by
- * one, finds them near.
+ * prefetch_ahead); a bucket that comes up asks for its entries' edge
+ * records well ahead of reading them.
  *
  * Dead corners are dropped the next time their block is walked, so each is
  * paid for once. */
@@ -79,7 +86,17 @@ static uint32_t CTZ64(uint64_t x)
 }
 #endif
 
-enum { EDGE_LIVE = 0, EDGE_SKELETAL = 1, EDGE_DEAD = 2, EDGE_MERGED = 3 };
+/* An edge's state, in the top 3 bits of cedge.ls: a live edge is in one
+ * of four places of the queue; the rest are out of it for good. */
+enum {
+    Q_LIST = 0, /* in its bucket's entries (the bucket of its key) */
+    Q_RUN = 1,  /* in the run */
+    Q_HEAP = 2, /* in the heap */
+    Q_OUT = 3,  /* popped: being contracted */
+    EDGE_SKELETAL = 4,
+    EDGE_DEAD = 5,
+    EDGE_MERGED = 6
+};
 
 /* A slot is read in two ways: as a neighbour of a contracted edge (its
  * position and mark, a few times per contraction) and as an endpoint (its
@@ -105,49 +122,56 @@ typedef struct vrec {
  * random accesses contraction makes touch one cache line per element. */
 typedef struct cedge {
     uint32_t v[2];  /* slots; v[0] is the target edge once merged */
-    uint32_t ls;    /* live triangles (low 30 bits) and state (top 2) */
+    uint32_t ls;    /* live triangles (low 29 bits) and state (top 3) */
     uint32_t aux;   /* HAS_ATL once some triangle's ATL leads here, and the
-                     * bits of the length's float while listed or in the
-                     * run (their top bits are the bucket); at the end, the
-                     * skeletal edge's index */
-    uint32_t qa;    /* queue: heap slot, or previous in the bucket list */
-    uint32_t qb;    /* queue: Q_HEAP, or next in the bucket list */
+                     * bits of the length's float while queued (their top
+                     * bits are the bucket); at the end, the skeletal
+                     * edge's index */
 } cedge;
 
-#define Q_HEAP 0xfffffffeu
-#define Q_RUN 0xfffffffdu /* qa: index in the run */
-#define Q_OUT 0xfffffffcu /* popped, or removed from the run */
 #define HAS_ATL 0x80000000u
 #define KEY_BITS 0x7fffffffu /* aux: the length's float bits (sign bit 0) */
 #define AUX_BUCKET(E) (((E).aux & KEY_BITS) >> (QSHIFT - 32))
 #define QSHIFT 48 /* bucket = key >> QSHIFT: exponent and 7 mantissa bits */
 #define NBUCKET (1u << 15)
 
+typedef struct qbucket {
+    uint32_t tail, fill;
+} qbucket;
+
+#define CHUNK 32u
+
 typedef struct equeue {
     uint64_t *run;  /* the least bucket's keys, sorted: run[rpos .. rlen) */
     uint64_t *tmp;  /* scratch of the sort */
     size_t rpos, rlen, rcap, tcap;
-    uint32_t walk;  /* a step of the next bucket's list, walked ahead */
     uint64_t *key;  /* heap of the edges that got a key below `limit` after
-                       their bucket was sorted; low bits = edge */
+                       their bucket was sorted; low bits = edge; an entry
+                       whose edge left the heap or changed key since is
+                       stale, and skipped when it comes up */
     size_t size, cap;
-    uint32_t *sprev, *snext; /* bucket sentinels, ids ne .. ne + NBUCKET */
+    uint32_t *chunk; /* the buckets' entries, CHUNK words a chunk: the
+                        bucket's previous chunk, then CHUNK - 1 edges */
+    size_t nchunk, chunk_cap;
+    uint32_t free_chunk; /* freed chunks, linked through their first word */
+    qbucket *bk;    /* per bucket: last chunk and its fill */
     uint64_t used[NBUCKET / 64]; /* buckets that may be non-empty */
     uint32_t limit;
 } equeue;
 
-#define LIVE_MASK 0x3fffffffu
+#define LIVE_MASK 0x1fffffffu
 
 /* A corner: triangle t's corner k (0, 1 or 2), as t * 4 + k; triangles
- * number at most LIVE_MASK + 1, so it fits. */
+ * number at most LIVE_MASK, so it fits. */
 #define CORNER(t, k) ((uint32_t)((t) << 2 | (k)))
 #define CORNER_TRI(c) ((c) >> 2)
 #define CORNER_K(c) ((c) & 3u)
 #define NEXT3(k) ((0x09u >> (2 * (k))) & 3u) /* k + 1 mod 3 */
 #define PREV3(k) ((0x12u >> (2 * (k))) & 3u) /* k - 1 mod 3 */
 #define EDGE_LIVE_COUNT(E) ((E).ls & LIVE_MASK)
-#define EDGE_STATE(E) ((E).ls >> 30)
-#define SET_STATE(E, st) ((E).ls = ((E).ls & LIVE_MASK) | ((uint32_t)(st) << 30))
+#define EDGE_STATE(E) ((E).ls >> 29)
+#define EDGE_IS_LIVE(E) (EDGE_STATE(E) <= Q_OUT)
+#define SET_STATE(E, st) ((E).ls = ((E).ls & LIVE_MASK) | ((uint32_t)(st) << 29))
 
 typedef struct ctri {
     uint32_t v[3];  /* slot of each corner */
@@ -165,7 +189,7 @@ typedef struct cstate {
     size_t nv, nf, ne;
     size_t bytes, peak;
 
-    vhot *P;          /* P, V, T, E, the bucket sentinels and the first */
+    vhot *P;          /* P, V, T, E, the bucket heads and the first */
     vrec *V;          /* corner arena share one block (arena_mem), each */
     cedge *E;         /* part on 64-byte lines: see setup */
     ctri *T;
@@ -252,37 +276,28 @@ static uint64_t edge_key(const cstate *s, uint32_t e)
 
 /* ---- the edge queue ------------------------------------------------------ */
 
-static void q_set_next(cstate *s, uint32_t id, uint32_t x)
+/* Adds edge e to bucket b's entries. Returns 0 when memory ran out. */
+static int q_append(cstate *s, uint32_t b, uint32_t e)
 {
-    if (id < s->ne) s->E[id].qb = x;
-    else s->q.snext[id - s->ne] = x;
-}
-
-static void q_set_prev(cstate *s, uint32_t id, uint32_t x)
-{
-    if (id < s->ne) s->E[id].qa = x;
-    else s->q.sprev[id - s->ne] = x;
-}
-
-/* Lists edge e = (uint32_t)k under key k in its bucket, which is at or
- * above the limit. */
-static void q_link(cstate *s, uint64_t k)
-{
-    uint32_t e = (uint32_t)k, b = (uint32_t)(k >> QSHIFT);
-    uint32_t sent = (uint32_t)s->ne + b, nx = s->q.snext[b];
-    s->E[e].qa = sent;
-    s->E[e].qb = nx;
-    s->E[e].aux = (s->E[e].aux & HAS_ATL) | (uint32_t)(k >> 32);
-    q_set_prev(s, nx, e);
-    s->q.snext[b] = e;
-    s->q.used[b >> 6] |= (uint64_t)1 << (b & 63);
-}
-
-static void q_unlink(cstate *s, uint32_t e)
-{
-    uint32_t pv = s->E[e].qa, nx = s->E[e].qb;
-    q_set_next(s, pv, nx);
-    q_set_prev(s, nx, pv);
+    qbucket *B = &s->q.bk[b];
+    if (B->fill == CHUNK - 1) {
+        uint32_t c = s->q.free_chunk;
+        if (c != NONE) {
+            s->q.free_chunk = s->q.chunk[(size_t)c * CHUNK];
+        } else {
+            if (s->q.nchunk == s->q.chunk_cap &&
+                !track_grow(s, (void **)&s->q.chunk, &s->q.chunk_cap, s->q.nchunk + 1,
+                            CHUNK * sizeof(uint32_t)))
+                return 0;
+            c = (uint32_t)s->q.nchunk++;
+        }
+        if (B->tail == NONE) s->q.used[b >> 6] |= (uint64_t)1 << (b & 63);
+        s->q.chunk[(size_t)c * CHUNK] = B->tail;
+        B->tail = c;
+        B->fill = 0;
+    }
+    s->q.chunk[(size_t)B->tail * CHUNK + 1 + B->fill++] = e;
+    return 1;
 }
 
 static void h_sift_up(cstate *s, size_t i)
@@ -292,11 +307,9 @@ static void h_sift_up(cstate *s, size_t i)
         size_t p = (i - 1) >> 2;
         if (key[p] <= k) break;
         key[i] = key[p];
-        s->E[(uint32_t)key[i]].qa = (uint32_t)i;
         i = p;
     }
     key[i] = k;
-    s->E[(uint32_t)k].qa = (uint32_t)i;
 }
 
 static void h_sift_down(cstate *s, size_t i)
@@ -317,11 +330,9 @@ static void h_sift_down(cstate *s, size_t i)
             }
         if (bk >= k) break;
         key[i] = bk;
-        s->E[(uint32_t)bk].qa = (uint32_t)i;
         i = best;
     }
     key[i] = k;
-    s->E[(uint32_t)k].qa = (uint32_t)i;
 }
 
 static int h_push(cstate *s, uint64_t k)
@@ -336,76 +347,63 @@ static int h_push(cstate *s, uint64_t k)
         s->q.cap = nc;
     }
     s->q.key[s->q.size] = k;
-    s->E[(uint32_t)k].qb = Q_HEAP;
     h_sift_up(s, s->q.size++);
     return 1;
 }
 
-static void h_remove(cstate *s, uint32_t e)
+static void h_pop(cstate *s)
 {
-    size_t i = s->E[e].qa;
-    uint64_t old = s->q.key[i];
-    s->q.size--;
-    if (i == s->q.size) return;
-    s->q.key[i] = s->q.key[s->q.size];
-    s->E[(uint32_t)s->q.key[i]].qa = (uint32_t)i;
-    if (s->q.key[i] < old) h_sift_up(s, i);
-    else h_sift_down(s, i);
+    if (--s->q.size == 0) return;
+    s->q.key[0] = s->q.key[s->q.size];
+    h_sift_down(s, 0);
 }
 
-/* Puts a live edge in the queue under key k. */
-static int q_insert(cstate *s, uint64_t k)
+/* Stores key k in its edge's record and puts the edge where the key
+ * belongs: the heap below the limit, else its bucket. Returns 0 when
+ * memory ran out. */
+static int q_place(cstate *s, uint64_t k)
 {
-    uint32_t b = (uint32_t)(k >> QSHIFT);
-    if (b < s->q.limit) return h_push(s, k);
-    q_link(s, k);
-    return 1;
+    uint32_t e = (uint32_t)k, b = (uint32_t)(k >> QSHIFT);
+    cedge *E = &s->E[e];
+    E->aux = (E->aux & HAS_ATL) | (uint32_t)(k >> 32);
+    if (b < s->q.limit) {
+        SET_STATE(*E, Q_HEAP);
+        return h_push(s, k);
+    }
+    SET_STATE(*E, Q_LIST);
+    return q_append(s, b, e);
 }
 
-static void q_remove(cstate *s, uint32_t e)
-{
-    if (s->E[e].qb == Q_HEAP) h_remove(s, e);
-    else if (s->E[e].qb == Q_RUN) s->E[e].qb = Q_OUT; /* its run entry is skipped */
-    else q_unlink(s, e);
-}
-
-/* Gives a queued edge its new key k. */
+/* Gives a queued edge its new key k. Nothing is unlinked: an entry left
+ * behind is stale, and skipped when it comes up (a bucket's entry when its
+ * edge is no longer listed in that bucket; the heap's when its edge is no
+ * longer in the heap under that key). */
 static int q_update(cstate *s, uint64_t k)
 {
     uint32_t e = (uint32_t)k, b = (uint32_t)(k >> QSHIFT);
-    if (s->E[e].qb == Q_HEAP) {
-        size_t i;
-        uint64_t old;
-        if (b >= s->q.limit) {
-            h_remove(s, e);
-            q_link(s, k);
+    cedge *E = &s->E[e];
+    uint32_t st = EDGE_STATE(*E);
+    if (st == Q_LIST) {
+        /* a listed edge whose key stays in its bucket stays where it is,
+         * with its key kept in aux for when the bucket comes up */
+        if (b == AUX_BUCKET(*E)) {
+            E->aux = (E->aux & HAS_ATL) | (uint32_t)(k >> 32);
             return 1;
         }
-        i = s->E[e].qa;
-        old = s->q.key[i];
-        s->q.key[i] = k;
-        if (k < old) h_sift_up(s, i);
-        else if (k > old) h_sift_down(s, i);
-        return 1;
+    } else if ((E->aux & KEY_BITS) == (uint32_t)(k >> 32)) {
+        return 1; /* in the run or the heap, under the same key */
     }
-    if (s->E[e].qb == Q_RUN) {
-        /* the run's order is fixed: an edge whose key changed leaves it
-         * (its entry is skipped) for the heap or its bucket's list */
-        if ((s->E[e].aux & KEY_BITS) == (uint32_t)(k >> 32)) return 1;
-        if (b < s->q.limit) return h_push(s, k);
-        q_link(s, k);
-        return 1;
-    }
-    /* a listed edge whose key stays in its bucket stays where it is, with
-     * its key kept in aux for when the bucket comes up */
-    if (b == AUX_BUCKET(s->E[e])) {
-        s->E[e].aux = (s->E[e].aux & HAS_ATL) | (uint32_t)(k >> 32);
-        return 1;
-    }
-    q_unlink(s, e);
-    if (b < s->q.limit) return h_push(s, k);
-    q_link(s, k);
-    return 1;
+    /* the run's order is fixed: an edge whose key changed leaves it (its
+     * entry is skipped) for the heap or its bucket */
+    return q_place(s, k);
+}
+
+/* An entry of the heap is live when its edge is in the heap under its
+ * key. */
+static int h_live(const cstate *s, uint64_t k)
+{
+    const cedge *E = &s->E[(uint32_t)k];
+    return EDGE_STATE(*E) == Q_HEAP && (E->aux & KEY_BITS) == (uint32_t)(k >> 32);
 }
 
 /* Sorts the n keys a[] of one bucket (their bits from QSHIFT up are
@@ -454,27 +452,28 @@ static void sort_keys(uint64_t *a, uint64_t *tmp, size_t n)
 static uint32_t q_pop(cstate *s, int *oom)
 {
     for (;;) {
-        uint32_t b = s->q.limit, w;
-        size_t n = 0;
+        uint32_t b = s->q.limit, w, c, cnt;
+        size_t n = 0, total = 0;
+        while (s->q.size > 0 && !h_live(s, s->q.key[0])) h_pop(s);
         while (s->q.rpos < s->q.rlen) {
             uint64_t k = s->q.run[s->q.rpos];
             uint32_t e = (uint32_t)k;
-            if (s->E[e].qb != Q_RUN) { /* left the run since */
+            if (EDGE_STATE(s->E[e]) != Q_RUN) { /* left the run since */
                 s->q.rpos++;
                 continue;
             }
             if (s->q.size > 0 && s->q.key[0] < k) break;
             s->q.rpos++;
-            s->E[e].qb = Q_OUT;
+            SET_STATE(s->E[e], Q_OUT);
             return e;
         }
         if (s->q.size > 0) {
             uint32_t top = (uint32_t)s->q.key[0];
-            h_remove(s, top);
-            s->E[top].qb = Q_OUT;
+            h_pop(s);
+            SET_STATE(s->E[top], Q_OUT);
             return top;
         }
-        /* the next bucket that has an edge */
+        /* the next bucket that has entries */
         for (;;) {
             if (b >= NBUCKET) return NONE;
             w = b >> 6;
@@ -486,42 +485,49 @@ static uint32_t q_pop(cstate *s, int *oom)
                 }
                 b = (w << 6) + CTZ64(bits);
             }
-            if (s->q.snext[b] != (uint32_t)s->ne + b) break;
+            if (s->q.bk[b].tail != NONE) break;
             s->q.used[w] &= ~((uint64_t)1 << (b & 63));
             ++b;
         }
         s->q.limit = b + 1;
-        /* its edges, with the keys kept in aux, become the run */
-        for (uint32_t e = s->q.snext[b]; e != (uint32_t)s->ne + b; e = s->E[e].qb) {
-            if (n == s->q.rcap) {
-                if (!track_grow(s, (void **)&s->q.run, &s->q.rcap, n + 1, sizeof(uint64_t)) ||
+        /* its entries, copied out chunk by chunk (each chunk goes back to
+         * the free list) */
+        for (c = s->q.bk[b].tail, cnt = s->q.bk[b].fill; c != NONE; cnt = CHUNK - 1) {
+            const uint32_t *ent = s->q.chunk + (size_t)c * CHUNK;
+            uint32_t prev = ent[0];
+            if (total + cnt > s->q.rcap) {
+                if (!track_grow(s, (void **)&s->q.run, &s->q.rcap, total + cnt, sizeof(uint64_t)) ||
                     !track_grow(s, (void **)&s->q.tmp, &s->q.tcap, s->q.rcap, sizeof(uint64_t))) {
                     *oom = 1;
                     return NONE;
                 }
             }
-            s->q.run[n++] = (uint64_t)(s->E[e].aux & KEY_BITS) << 32 | e;
+            for (uint32_t i = 0; i < cnt; ++i) s->q.run[total++] = ent[1 + i];
+            s->q.chunk[(size_t)c * CHUNK] = s->q.free_chunk;
+            s->q.free_chunk = c;
+            c = prev;
+        }
+        s->q.bk[b].tail = NONE;
+        s->q.bk[b].fill = CHUNK - 1;
+        s->q.used[b >> 6] &= ~((uint64_t)1 << (b & 63));
+        /* the edges still listed here, with the keys kept in aux, become
+         * the run; an edge listed twice (it left the bucket and came back)
+         * is in the run after its first entry */
+        for (size_t i = 0; i < total; ++i) {
+            uint32_t e = (uint32_t)s->q.run[i], live;
+            cedge *E;
+            if (i + 48 < total) PREFETCH(&s->E[(uint32_t)s->q.run[i + 48]]);
+            E = &s->E[e];
+            /* without branches: a tenth of the entries are live, at
+             * random */
+            live = (uint32_t)(EDGE_STATE(*E) == Q_LIST) & (uint32_t)(AUX_BUCKET(*E) == b);
+            E->ls |= live << 29; /* Q_LIST becomes Q_RUN */
+            s->q.run[n] = (uint64_t)(E->aux & KEY_BITS) << 32 | e;
+            n += live;
         }
         sort_keys(s->q.run, s->q.tmp, n);
-        for (size_t i = 0; i < n; ++i) {
-            cedge *E = &s->E[(uint32_t)s->q.run[i]];
-            E->qa = (uint32_t)i;
-            E->qb = Q_RUN;
-        }
         s->q.rpos = 0;
         s->q.rlen = n;
-        s->q.snext[b] = s->q.sprev[b] = (uint32_t)s->ne + b;
-        s->q.used[b >> 6] &= ~((uint64_t)1 << (b & 63));
-        /* the next bucket with a list (looked for within 64 buckets, half
-         * an octave), walked a step per contraction meanwhile so that its
-         * records are near when it comes up */
-        s->q.walk = NONE;
-        for (uint32_t b2 = b + 1; b2 < NBUCKET && b2 < b + 64; ++b2)
-            if (s->q.snext[b2] != (uint32_t)s->ne + b2) {
-                s->q.walk = s->q.snext[b2];
-                PREFETCH(&s->E[s->q.walk]);
-                break;
-            }
     }
 }
 
@@ -625,19 +631,19 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
     s->nv = nv;
     s->nf = nf;
     s->ne = ne;
-    /* One block for the records, the bucket sentinels and the corner
+    /* One block for the records, the bucket heads and the corner
      * arena, each part on whole cache lines (so the 16- and 32-byte
      * records never straddle two). The arena holds a block per slot, two
      * header words and its corners, at most 3 per triangle, plus a quarter
      * for blocks that grow. The first touches of fresh pages are most of
      * this setup's time (docs/performance.md), and one block rather than
-     * seven pays fewer: the default allocator's huge-page advice (see
+     * six pays fewer: the default allocator's huge-page advice (see
      * common.c) covers a block of 4 MiB or more, which the mesh's arrays
      * together reach long before each does; and glibc's malloc keeps one
-     * large freed block for the next call where it gave seven smaller
+     * large freed block for the next call where it gave six smaller
      * ones back to the kernel. */
     {
-        size_t sz[7], total = MDC__LINE, at = 0;
+        size_t sz[6], total = MDC__LINE, at = 0;
         unsigned char *base;
         if (!mdc__mul_ok(nf, 3, &s->pool_cap) || !mdc__add_ok(s->pool_cap, 2 * nv, &s->pool_cap) ||
             !mdc__add_ok(s->pool_cap, s->slack ? s->pool_cap / s->slack + 16 : 0, &s->pool_cap))
@@ -646,9 +652,9 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
         sz[1] = lines_of(nv, sizeof(vrec));
         sz[2] = lines_of(nf, sizeof(ctri));
         sz[3] = lines_of(ne, sizeof(cedge));
-        sz[4] = sz[5] = lines_of(NBUCKET, sizeof(uint32_t));
-        sz[6] = lines_of(s->pool_cap, sizeof(uint32_t));
-        for (int i = 0; i < 7; ++i)
+        sz[4] = lines_of(NBUCKET, sizeof(qbucket));
+        sz[5] = lines_of(s->pool_cap, sizeof(uint32_t));
+        for (int i = 0; i < 6; ++i)
             if (!sz[i] || !mdc__add_ok(total, sz[i], &total)) return 0;
         s->arena_mem = mdc__malloc(s->al, total);
         if (!s->arena_mem) return 0;
@@ -659,11 +665,19 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
         s->V = (vrec *)(void *)(base + (at += sz[0]));
         s->T = (ctri *)(void *)(base + (at += sz[1]));
         s->E = (cedge *)(void *)(base + (at += sz[2]));
-        s->q.sprev = (uint32_t *)(void *)(base + (at += sz[3]));
-        s->q.snext = (uint32_t *)(void *)(base + (at += sz[4]));
-        s->pool = (uint32_t *)(void *)(base + (at += sz[5]));
+        s->q.bk = (qbucket *)(void *)(base + (at += sz[3]));
+        s->pool = (uint32_t *)(void *)(base + (at += sz[4]));
     }
-    for (uint32_t b = 0; b < NBUCKET; ++b) s->q.sprev[b] = s->q.snext[b] = (uint32_t)ne + b;
+    for (uint32_t b = 0; b < NBUCKET; ++b) {
+        s->q.bk[b].tail = NONE;
+        s->q.bk[b].fill = CHUNK - 1;
+    }
+    s->q.free_chunk = NONE;
+    /* room for every edge's entry, and a third more for the entries the
+     * updates add before their buckets come up */
+    if (!track_grow(s, (void **)&s->q.chunk, &s->q.chunk_cap, ne / (CHUNK - 1) + ne / (3 * (CHUNK - 1)) + 64,
+                    CHUNK * sizeof(uint32_t)))
+        return 0;
     memset(s->q.used, 0, sizeof s->q.used);
     s->q.limit = 0;
 
@@ -728,8 +742,8 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
         }
     }
     for (size_t e = 0; e < ne; ++e) {
-        SET_STATE(s->E[e], EDGE_LIVE_COUNT(s->E[e]) ? EDGE_LIVE : EDGE_DEAD);
-        if (EDGE_LIVE_COUNT(s->E[e]) && !q_insert(s, edge_key(s, (uint32_t)e))) return 0;
+        if (!EDGE_LIVE_COUNT(s->E[e])) SET_STATE(s->E[e], EDGE_DEAD);
+        else if (!q_place(s, edge_key(s, (uint32_t)e))) return 0;
     }
     return 1;
 }
@@ -739,8 +753,7 @@ static void merge_edge(cstate *s, uint32_t e, uint32_t f)
     s->E[f].ls += EDGE_LIVE_COUNT(s->E[e]);
     s->E[f].aux |= s->E[e].aux & HAS_ATL; /* e's ATL is f's from now on (e forwards to f) */
     s->E[e].v[0] = f;
-    SET_STATE(s->E[e], EDGE_MERGED);
-    q_remove(s, e);
+    SET_STATE(s->E[e], EDGE_MERGED); /* which takes it out of the queue */
 }
 
 /* Asks for the spokes of slot w (each is some corner's edge (corner,
@@ -766,7 +779,7 @@ static const cedge *run_ahead(const cstate *s, size_t d)
     const cedge *E;
     if (i >= s->q.rlen) return NULL;
     E = &s->E[(uint32_t)s->q.run[i]];
-    return E->qb == Q_RUN ? E : NULL;
+    return EDGE_STATE(*E) == Q_RUN ? E : NULL;
 }
 
 /* The load pipeline, for the run's next edges: the edge record of the
@@ -776,13 +789,6 @@ static const cedge *run_ahead(const cstate *s, size_t d)
 static void prefetch_ahead(cstate *s)
 {
     const cedge *x;
-    if (s->q.walk < s->ne) {
-        /* asked for a contraction ago; the walk ends at the list's
-         * sentinel, or where an edge that left the list leads */
-        uint32_t nx = s->E[s->q.walk].qb;
-        if (nx < s->ne) PREFETCH(&s->E[nx]);
-        s->q.walk = nx;
-    }
     if (s->q.rpos + 4 < s->q.rlen) PREFETCH(&s->E[(uint32_t)s->q.run[s->q.rpos + 4]]);
     if ((x = run_ahead(s, 3)) != NULL)
         for (int j = 0; j < 2; ++j) {
@@ -875,7 +881,7 @@ static long contract_edge(cstate *s, uint32_t e0)
         for (int j = 0; j < 2; ++j) {
             uint32_t e = T->e[kj[j]], x = T->v[j ? kj[1] : NEXT3(k)], f;
             cedge *E = &s->E[e];
-            if (x != u && EDGE_STATE(*E) == EDGE_LIVE && (E->v[0] == v || E->v[1] == v)) {
+            if (x != u && EDGE_IS_LIVE(*E) && (E->v[0] == v || E->v[1] == v)) {
                 f = s->P[x].mark;
                 if (f != NONE) {
                     merge_edge(s, e, f);
@@ -1013,9 +1019,8 @@ static long contract_edge(cstate *s, uint32_t e0)
     for (size_t i = 0; i < s->ndying; ++i) {
         uint32_t f = s->dying[i].edge, o = s->dying[i].other;
         s->P[o].mark = NONE;
-        if (EDGE_STATE(s->E[f]) == EDGE_LIVE && EDGE_LIVE_COUNT(s->E[f]) == 0) {
-            SET_STATE(s->E[f], EDGE_SKELETAL);
-            q_remove(s, f);
+        if (EDGE_IS_LIVE(s->E[f]) && EDGE_LIVE_COUNT(s->E[f]) == 0) {
+            SET_STATE(s->E[f], EDGE_SKELETAL); /* out of the queue */
             if (!add_skeletal(s, f, u, o)) return -1;
         }
     }
@@ -1027,8 +1032,8 @@ static long contract_edge(cstate *s, uint32_t e0)
 static void state_free(cstate *s)
 {
     const mdc__alloc *al = s->al;
-    void *arrays[] = {s->arena_mem, s->pool_mem, s->npos, s->npart, s->sk,    s->vv,
-                      s->vnext,     s->dying,    s->q.key, s->q.run, s->q.tmp};
+    void *arrays[] = {s->arena_mem, s->pool_mem, s->npos,  s->npart, s->sk,    s->vv,
+                      s->vnext,     s->dying,    s->q.key, s->q.run, s->q.tmp, s->q.chunk};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i) mdc__free(al, arrays[i]);
 }
 

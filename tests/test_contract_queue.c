@@ -1,7 +1,9 @@
-/* The contraction's edge queue (src/contract.c: bucket lists, the sorted
- * run, the heap, the walk ahead), driven directly: under random updates,
- * removals and pops, every pop must be the live edge of least key, which
- * a plain scan over all edges finds. The skeleton tests see the queue only
+/* The contraction's edge queue (src/contract.c: the buckets' entries with
+ * their stale ones, the sorted run, the lazy heap), driven directly: under
+ * random updates, removals and pops, every pop must be the live edge of
+ * least key, which a plain scan over all edges finds; an edge that left a
+ * bucket and came back, or was pushed on the heap twice, must not come out
+ * twice. The skeleton tests see the queue only
  * through its results; this test sees its order. It also runs whole
  * contractions with no room for the corner arena to grow, so that its
  * compaction and growth (which the library's room makes rare) run on
@@ -66,18 +68,21 @@ static int fix_init(qfix *f, uint32_t ne, uint64_t *x, int mode)
     s->V = (vrec *)calloc(s->nv, sizeof(vrec)); /* no corners: the pipeline reads them */
     s->pool = (uint32_t *)calloc(16, sizeof(uint32_t));
     s->T = (ctri *)calloc(1, sizeof(ctri));
-    s->q.sprev = (uint32_t *)malloc(NBUCKET * sizeof(uint32_t));
-    s->q.snext = (uint32_t *)malloc(NBUCKET * sizeof(uint32_t));
+    s->q.bk = (qbucket *)malloc(NBUCKET * sizeof(qbucket));
+    s->q.free_chunk = NONE;
     f->live = (uint8_t *)calloc(ne, 1);
-    if (!s->P || !s->E || !s->V || !s->pool || !s->T || !s->q.sprev || !s->q.snext || !f->live) return 0;
-    for (uint32_t b = 0; b < NBUCKET; ++b) s->q.sprev[b] = s->q.snext[b] = ne + b;
+    if (!s->P || !s->E || !s->V || !s->pool || !s->T || !s->q.bk || !f->live) return 0;
+    for (uint32_t b = 0; b < NBUCKET; ++b) {
+        s->q.bk[b].tail = NONE;
+        s->q.bk[b].fill = CHUNK - 1;
+    }
     for (uint32_t e = 0; e < ne; ++e) {
         set_length(s, e, pick_length(x, mode)); /* slot 2e stays at the origin */
         s->E[e].v[0] = 2 * e;
         s->E[e].v[1] = 2 * e + 1;
         s->E[e].ls = 1; /* live */
         f->live[e] = 1;
-        if (!q_insert(s, edge_key(s, e))) return 0;
+        if (!q_place(s, edge_key(s, e))) return 0;
     }
     return 1;
 }
@@ -89,9 +94,9 @@ static void fix_free(qfix *f)
     free(f->s.V);
     free(f->s.pool);
     free(f->s.T);
-    free(f->s.q.sprev);
-    free(f->s.q.snext);
+    free(f->s.q.bk);
     free(f->live);
+    mdc__free(&f->al, f->s.q.chunk);
     mdc__free(&f->al, f->s.q.key);
     mdc__free(&f->al, f->s.q.run);
     mdc__free(&f->al, f->s.q.tmp);
@@ -123,14 +128,15 @@ static long drain(qfix *f, uint64_t *x, int mode, long *bad)
         }
         f->live[e] = 0;
         ++pops;
-        prefetch_ahead(s); /* reads the run and the walk's records */
+        prefetch_ahead(s); /* reads the run's records */
         for (int j = 0; j < 4; ++j) {
             uint32_t g = (uint32_t)(next_rand(x) % s->ne);
             uint64_t r = next_rand(x) % 16;
             double len = s->P[2 * (size_t)g + 1].pos[0] - s->P[2 * (size_t)g].pos[0];
             if (!f->live[g]) continue;
             if (r == 0) {
-                q_remove(s, g);
+                /* as the library takes an edge out: by its state */
+                SET_STATE(s->E[g], EDGE_MERGED);
                 f->live[g] = 0;
                 continue;
             }
