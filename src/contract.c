@@ -61,7 +61,8 @@
  * records well ahead of reading them.
  *
  * Dead corners are dropped the next time their block is walked, so each is
- * paid for once. */
+ * paid for once; those of the triangles a contraction kills leave u's block
+ * at once, so that its last walk sees live corners only. */
 #include "contract.h"
 
 #include <float.h>
@@ -106,7 +107,8 @@ enum {
 typedef struct vhot {
     double pos[3];
     uint32_t mark;  /* scratch: the surviving slot's edge to this slot */
-    uint32_t part;  /* mesh part */
+    uint32_t ghost; /* dead corners dropped from the block before their
+                       time (see contract_edge) */
 } vhot;
 
 typedef struct vrec {
@@ -186,7 +188,8 @@ typedef struct dying_rec {
 
 typedef struct cstate {
     const mdc__alloc *al;
-    size_t nv, nf, ne;
+    const mdc_mesh *m;
+    size_t nv, nf, ne, ninvalid;
     size_t bytes, peak;
 
     vhot *P;          /* P, V, T, E, the bucket heads and the first */
@@ -196,7 +199,7 @@ typedef struct cstate {
     void *arena_mem;
     uint32_t *pool;   /* corner arena: in arena_mem, or pool_mem once grown */
     uint32_t *pool_mem;
-    size_t pool_size, pool_cap, pool_grows;
+    size_t pool_size, pool_cap, pool_grows, pool_compactions;
     equeue q;
 
     double *npos;     /* nodes */
@@ -551,13 +554,26 @@ static int grow_pair(cstate *s, void **p1, size_t size1, void **p2, size_t size2
     return 1;
 }
 
+/* The part of slot v: that of its vertex's last triangle that takes part
+ * in contraction (a slot keeps its vertex's part as it moves). */
+static uint32_t slot_part(const cstate *s, uint32_t v)
+{
+    const mdc_mesh *m = s->m;
+    for (uint32_t i = m->vert_face_off[v + 1]; i > m->vert_face_off[v]; --i) {
+        const uint32_t t = m->vert_face[i - 1], *tv = m->tri + 3 * (size_t)t;
+        if (s->ninvalid == 0 || (tv[0] != tv[1] && tv[1] != tv[2] && tv[0] != tv[2]))
+            return m->face_part[t];
+    }
+    return 0;
+}
+
 static int new_node(cstate *s, uint32_t v)
 {
     if (!grow_pair(s, (void **)&s->npos, 3 * sizeof(double), (void **)&s->npart, sizeof(uint32_t),
                    s->nn, &s->ncap))
         return 0;
     memcpy(s->npos + 3 * s->nn, s->P[v].pos, 3 * sizeof(double));
-    s->npart[s->nn] = s->P[v].part;
+    s->npart[s->nn] = slot_part(s, v);
     s->V[v].node = (uint32_t)s->nn++;
     return 1;
 }
@@ -611,6 +627,7 @@ static int add_skeletal(cstate *s, uint32_t e, uint32_t u, uint32_t x)
 static void pool_compact(cstate *s)
 {
     size_t r = 0, w = 0;
+    s->pool_compactions++;
     while (r < s->pool_size) {
         uint32_t owner = s->pool[r], cap = s->pool[r + 1];
         size_t len = 2 + (size_t)cap;
@@ -695,16 +712,18 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
         T->dead = (uint32_t)!valid;
         ninvalid += !valid;
     }
+    s->m = m;
+    s->ninvalid = ninvalid;
     /* A slot's corners and an edge's live triangles are its lists' lengths
-     * in the mesh's adjacency, and a slot's part is its last triangle's;
-     * only when some triangle stays out are they counted triangle by
-     * triangle (random updates, which the adjacency saves). */
+     * in the mesh's adjacency; only when some triangle stays out are they
+     * counted triangle by triangle (random updates, which the adjacency
+     * saves). */
     for (size_t v = 0; v < nv; ++v) {
         vrec *r = &s->V[v];
         const uint32_t f0 = m->vert_face_off[v], f1 = m->vert_face_off[v + 1];
         memcpy(s->P[v].pos, q + 3 * v, sizeof s->P[v].pos);
         s->P[v].mark = NONE;
-        s->P[v].part = ninvalid == 0 && f1 > f0 ? m->face_part[m->vert_face[f1 - 1]] : 0;
+        s->P[v].ghost = 0;
         r->cbeg = 0;
         r->ccnt = ninvalid == 0 ? f1 - f0 : 0;
         r->node = r->vpend = NONE;
@@ -721,7 +740,6 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
             if (T->dead) continue;
             for (int k = 0; k < 3; ++k) {
                 s->V[T->v[k]].ccnt++; /* counted here, filled below */
-                s->P[T->v[k]].part = m->face_part[t];
                 s->E[T->e[k]].ls++;
             }
         }
@@ -814,12 +832,15 @@ static void prefetch_ahead(cstate *s)
 static long contract_edge(cstate *s, uint32_t e0)
 {
     uint32_t a = s->E[e0].v[0], b = s->E[e0].v[1], u, v;
-    uint32_t kept = 0, ub, vb, n;
+    uint32_t kept = 0, ub, vb, n, ca, cb, gone;
     const double *pu;
     long died = 0;
 
-    /* the slot whose corners move is the one with fewer of them */
-    if (s->V[a].ccnt < s->V[b].ccnt || (s->V[a].ccnt == s->V[b].ccnt && a > b)) {
+    /* the slot whose corners move is the one with fewer of them, dead ones
+     * not yet dropped included (ghosts count as such) */
+    ca = s->V[a].ccnt + s->P[a].ghost;
+    cb = s->V[b].ccnt + s->P[b].ghost;
+    if (ca < cb || (ca == cb && a > b)) {
         u = b;
         v = a;
     } else {
@@ -847,20 +868,32 @@ static long contract_edge(cstate *s, uint32_t e0)
     s->V[v].vpend = NONE;
 
     /* 2. u's live triangles (dropping dead corners): mark u's neighbours
-     * with the edge that leads to them */
+     * with the edge that leads to them. The triangles that hold v die in
+     * step 3: their corners leave u's block now, so that step 6 walks live
+     * corners only. They would have stayed in the block, dead, until its
+     * next walk, and the choice of the slot that moves counts them until
+     * then: they stay as ghosts (which keeps every choice, and so the
+     * skeleton, as it was). */
     ub = s->V[u].cbeg;
-    n = 0;
+    n = gone = 0;
     for (uint32_t i = 0; i < s->V[u].ccnt; ++i) {
         uint32_t c = s->pool[ub + i], t = CORNER_TRI(c), k = CORNER_K(c);
-        uint32_t k1 = NEXT3(k), k2 = PREV3(k);
+        uint32_t k1 = NEXT3(k), k2 = PREV3(k), x1, x2, dies;
         const ctri *T = &s->T[t];
         if (T->dead) continue;
-        s->pool[ub + n++] = c;
+        x1 = T->v[k1];
+        x2 = T->v[k2];
+        dies = (uint32_t)(x1 == v) | (uint32_t)(x2 == v);
+        s->pool[ub + n] = c;
+        n += dies ^ 1u;
+        gone += dies;
         PREFETCH(&s->E[T->e[k]]);
-        s->P[T->v[k1]].mark = T->e[k];
-        s->P[T->v[k2]].mark = T->e[k2];
+        s->P[x1].mark = T->e[k];
+        s->P[x2].mark = T->e[k2];
     }
     s->V[u].ccnt = n;
+    s->P[u].ghost = gone;
+    s->P[v].ghost = 0;
 
     /* 3. v's triangles, each in turn: its two edges at v, (v,x), merge
      * into an existing (u,x), else become it (an edge that the triangle
@@ -1001,10 +1034,7 @@ static long contract_edge(cstate *s, uint32_t e0)
         uint32_t c = s->pool[ub + i], t = CORNER_TRI(c), k = CORNER_K(c);
         uint32_t k1 = NEXT3(k), k2 = PREV3(k);
         const ctri *T = &s->T[t];
-        uint32_t x1, x2;
-        if (T->dead) continue;
-        x1 = T->v[k1];
-        x2 = T->v[k2];
+        const uint32_t x1 = T->v[k1], x2 = T->v[k2]; /* live: see step 2 */
         if (s->P[x1].mark != NONE) {
             s->P[x1].mark = NONE;
             if (!q_update(s, key_of(pu, s->P[x1].pos, T->e[k]))) return -1;
@@ -1480,6 +1510,7 @@ static mdc_status contract_run(const mdc__alloc *al, const mdc_mesh *m, const do
     }
     r.peak_bytes = s.peak;
     r.arena_grows = s.pool_grows;
+    r.arena_compactions = s.pool_compactions;
     state_free(&s);
     memset(&s, 0, sizeof s);
     s.al = al;

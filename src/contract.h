@@ -24,6 +24,7 @@ typedef struct mdc__skel {
     uint64_t contractions;
     size_t peak_bytes;  /* working memory the stage held at its peak */
     size_t arena_grows; /* times the corner arena had to grow (tests) */
+    size_t arena_compactions; /* times it was compacted (tests) */
 } mdc__skel;
 
 typedef struct mdc__progress {

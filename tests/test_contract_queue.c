@@ -6,8 +6,9 @@
  * twice. The skeleton tests see the queue only
  * through its results; this test sees its order. It also runs whole
  * contractions with no room for the corner arena to grow, so that its
- * compaction and growth (which the library's room makes rare) run on
- * every mesh, and checks that the skeleton comes out bit for bit the same.
+ * compaction (on every mesh) and growth (on all but one here), which the
+ * library's room makes rare, run, and checks that the skeleton comes out
+ * bit for bit the same.
  *
  * The file includes contract.c to reach its static functions; it then
  * defines mdc__contract itself, so the library's copy is not linked. */
@@ -213,8 +214,9 @@ TEST(one_length_orders_by_id)
 
 /* Runs the contraction of m with the library's arena room and with none;
  * the two skeletons must be equal bit for bit, and the second must have
- * grown its arena. Returns 0 after reporting a failure. */
-static int same_without_room(const char *what, const mdc_mesh *m)
+ * compacted its arena (*grows counts the times it also had to grow).
+ * Returns 0 after reporting a failure. */
+static int same_without_room(const char *what, const mdc_mesh *m, size_t *grows)
 {
     mdc__alloc al;
     mdc__skel a, b;
@@ -227,10 +229,11 @@ static int same_without_room(const char *what, const mdc_mesh *m)
         TEST_FAIL_AT_("%s: contraction failed", what);
         goto done;
     }
-    if (b.arena_grows == 0) {
-        TEST_FAIL_AT_("%s: with no room, the arena never grew", what);
+    if (b.arena_compactions == 0) {
+        TEST_FAIL_AT_("%s: with no room, the arena was never compacted", what);
         goto done;
     }
+    *grows += b.arena_grows;
     if (a.nn != b.nn || a.ne != b.ne || a.nskel != b.nskel || a.contractions != b.contractions ||
         memcmp(a.npos, b.npos, a.nn * 3 * sizeof(double)) != 0 ||
         memcmp(a.npart, b.npart, a.nn * sizeof(uint32_t)) != 0 ||
@@ -256,6 +259,7 @@ TEST(arena_room_changes_nothing)
     static const char *shapes[] = {"capsule", "jack6", "table", "animal", "hand", "torus", "genus2"};
     static const char *files[] = {"cow.obj", "hand.obj", "elephant.obj", "fandisk.obj", "cactus.obj"};
     char path[1024];
+    size_t grows = 0;
     for (size_t i = 0; i < sizeof shapes / sizeof shapes[0]; ++i) {
         mdc_shape_params sp;
         mdc_shape *sh = NULL;
@@ -270,7 +274,7 @@ TEST(arena_room_changes_nothing)
             return;
         }
         mdc_shape_free(sh);
-        if (!same_without_room(shapes[i], m)) {
+        if (!same_without_room(shapes[i], m, &grows)) {
             mdc_mesh_free(m);
             return;
         }
@@ -280,12 +284,14 @@ TEST(arena_room_changes_nothing)
         mdc_mesh *m = NULL;
         snprintf(path, sizeof path, "%s/%s", MDC_TEST_DATA_DIR, files[i]);
         ASSERT_EQ(mdc_mesh_read_file(path, MDC_FORMAT_AUTO, NULL, &m, NULL), MDC_OK);
-        if (!same_without_room(files[i], m)) {
+        if (!same_without_room(files[i], m, &grows)) {
             mdc_mesh_free(m);
             return;
         }
         mdc_mesh_free(m);
     }
+    /* compaction alone makes room on some meshes; growth must run on some */
+    ASSERT_TRUE(grows > 0);
 }
 
 int main(void)
