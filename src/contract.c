@@ -760,6 +760,12 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
         }
     }
     for (size_t e = 0; e < ne; ++e) {
+        if (e + 16 < ne) {
+            /* the endpoints are anywhere in a mesh whose vertex order is
+             * scattered */
+            PREFETCH(&s->P[s->E[e + 16].v[0]]);
+            PREFETCH(&s->P[s->E[e + 16].v[1]]);
+        }
         if (!EDGE_LIVE_COUNT(s->E[e])) SET_STATE(s->E[e], EDGE_DEAD);
         else if (!q_place(s, edge_key(s, (uint32_t)e))) return 0;
     }
