@@ -810,7 +810,7 @@ static const cedge *run_ahead(const cstate *s, size_t d)
  * fifth, the slot records of the fourth, the corner blocks of the third
  * and the triangle records of the second; contract_edge asks for the
  * spokes and neighbours when it starts. */
-static void prefetch_ahead(cstate *s)
+static MDC__ALWAYS_INLINE void prefetch_ahead(cstate *s)
 {
     const cedge *x;
     if (s->q.rpos + 4 < s->q.rlen) PREFETCH(&s->E[(uint32_t)s->q.run[s->q.rpos + 4]]);

@@ -14,10 +14,14 @@
 
 #if defined(__GNUC__)
 #define MDC__PRINTF(f, a) __attribute__((format(printf, f, a)))
+/* for the few hot helpers whose call, at -O2's inlining limits, costs far
+ * more than its body (docs/performance.md) */
+#define MDC__ALWAYS_INLINE __attribute__((always_inline)) inline
 #define MDC__LIKELY(x) __builtin_expect(!!(x), 1)
 #define MDC__UNLIKELY(x) __builtin_expect(!!(x), 0)
 #else
 #define MDC__PRINTF(f, a)
+#define MDC__ALWAYS_INLINE inline
 #define MDC__LIKELY(x) (x)
 #define MDC__UNLIKELY(x) (x)
 #endif
