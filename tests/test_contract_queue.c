@@ -294,10 +294,31 @@ TEST(arena_room_changes_nothing)
     ASSERT_TRUE(grows > 0);
 }
 
+/* A mesh above the stage's limit fails before anything is read or
+ * allocated: the mesh record claims the triangles, and holds no arrays. */
+TEST(too_many_triangles_is_refused)
+{
+    mdc_mesh m;
+    mdc__alloc al;
+    mdc__skel r;
+    mdc_diag d;
+    memset(&m, 0, sizeof m);
+    memset(&r, 0, sizeof r);
+    ASSERT_TRUE(mdc__alloc_init(&al, NULL));
+    m.nf = (size_t)LIVE_MASK + 1;
+    ASSERT_EQ(contract_run(&al, &m, NULL, NULL, &r, &d, 4), MDC_ERROR_LIMIT_EXCEEDED);
+    ASSERT_EQ(d.status, MDC_ERROR_LIMIT_EXCEEDED);
+    ASSERT_TRUE(strstr(d.message, "536870911") != NULL);
+    m.nf = 0; /* the limit itself is fine: an empty mesh contracts */
+    ASSERT_EQ(contract_run(&al, &m, NULL, NULL, &r, &d, 4), MDC_OK);
+    mdc__skel_free(&al, &r);
+}
+
 int main(void)
 {
     RUN(pops_come_in_key_order);
     RUN(one_length_orders_by_id);
     RUN(arena_room_changes_nothing);
+    RUN(too_many_triangles_is_refused);
     return TEST_FINISH();
 }

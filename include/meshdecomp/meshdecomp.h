@@ -546,8 +546,11 @@ MDC_API void mdc_decomp_params_init(mdc_decomp_params *params, size_t struct_siz
 #define MDC_DECOMP_PARAMS_INIT(p) mdc_decomp_params_init((p), sizeof(mdc_decomp_params))
 
 /* Decomposes a mesh. The mesh must outlive the decomposition. Fails with
- * MDC_ERROR_CANCELLED, MDC_ERROR_OUT_OF_MEMORY or MDC_ERROR_INVALID_ARGUMENT;
- * a mesh without triangles gives one component holding every input face. */
+ * MDC_ERROR_CANCELLED, MDC_ERROR_OUT_OF_MEMORY, MDC_ERROR_INVALID_ARGUMENT,
+ * or MDC_ERROR_LIMIT_EXCEEDED for a mesh of more than 2^29 - 1 triangles
+ * (the contraction counts an edge's triangles in 29 bits; max_faces above
+ * that can load such a mesh, not decompose it); a mesh without triangles
+ * gives one component holding every input face. */
 MDC_API mdc_status mdc_decompose(const mdc_mesh *mesh, const mdc_decomp_params *params,
                                  mdc_decomp **out, mdc_diag *diag);
 
