@@ -361,6 +361,9 @@ static void h_pop(cstate *s)
     h_sift_down(s, 0);
 }
 
+/* Keeps key k's float bits in its edge's record, beside HAS_ATL. */
+static void set_key(cedge *E, uint64_t k) { E->aux = (E->aux & HAS_ATL) | (uint32_t)(k >> 32); }
+
 /* Stores key k in its edge's record and puts the edge where the key
  * belongs: the heap below the limit, else its bucket. Returns 0 when
  * memory ran out. */
@@ -368,7 +371,7 @@ static int q_place(cstate *s, uint64_t k)
 {
     uint32_t e = (uint32_t)k, b = (uint32_t)(k >> QSHIFT);
     cedge *E = &s->E[e];
-    E->aux = (E->aux & HAS_ATL) | (uint32_t)(k >> 32);
+    set_key(E, k);
     if (b < s->q.limit) {
         SET_STATE(*E, Q_HEAP);
         return h_push(s, k);
@@ -390,7 +393,7 @@ static int q_update(cstate *s, uint64_t k)
         /* a listed edge whose key stays in its bucket stays where it is,
          * with its key kept in aux for when the bucket comes up */
         if (b == AUX_BUCKET(*E)) {
-            E->aux = (E->aux & HAS_ATL) | (uint32_t)(k >> 32);
+            set_key(E, k);
             return 1;
         }
     } else if ((E->aux & KEY_BITS) == (uint32_t)(k >> 32)) {
@@ -561,7 +564,7 @@ static uint32_t slot_part(const cstate *s, uint32_t v)
     const mdc_mesh *m = s->m;
     for (uint32_t i = m->vert_face_off[v + 1]; i > m->vert_face_off[v]; --i) {
         const uint32_t t = m->vert_face[i - 1], *tv = m->tri + 3 * (size_t)t;
-        if (s->ninvalid == 0 || (tv[0] != tv[1] && tv[1] != tv[2] && tv[0] != tv[2]))
+        if (s->ninvalid == 0 || mdc__tri_distinct(tv))
             return m->face_part[t];
     }
     return 0;
@@ -702,7 +705,7 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
      * area and no edge of their own to collapse onto: they stay out. */
     for (size_t t = 0; t < nf; ++t) {
         const uint32_t *tv = m->tri + 3 * t;
-        int valid = tv[0] != tv[1] && tv[1] != tv[2] && tv[0] != tv[2];
+        int valid = mdc__tri_distinct(tv);
         ctri *T = &s->T[t];
         for (int k = 0; k < 3; ++k) {
             T->v[k] = tv[k];

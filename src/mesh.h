@@ -62,6 +62,14 @@ mdc_status mdc__mesh_build(const mdc__alloc *al, const mdc_mesh_params *params,
 mdc_status mdc__mesh_params_resolve(mdc_mesh_params *dst, const mdc_mesh_params *src,
                                     mdc_diag *diag);
 
+/* Whether triangle tv has three distinct vertices: those with a repeated
+ * one (kept only when the mesh is not cleaned) have no area and no edge of
+ * their own, and the stages leave them out. */
+static inline int mdc__tri_distinct(const uint32_t *tv)
+{
+    return tv[0] != tv[1] && tv[1] != tv[2] && tv[0] != tv[2];
+}
+
 /* A frame that maps positions into [-1, 1]^3 without overflow or loss of
  * scale invariance: q = (p - center) * 2^-exp. The power of two is applied
  * with ldexp, never stored as a factor: a mesh a few subnormals wide needs

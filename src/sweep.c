@@ -1425,7 +1425,7 @@ mdc_status mdc__sweep_all(mdc_decomp *d, const mdc__progress *prog, mdc_diag *di
         trec *r = &s.tr[t];
         r->stamp = r->secstamp = 0;
         r->nbelow = r->assigned = 0;
-        r->valid = (uint8_t)(tv[0] != tv[1] && tv[1] != tv[2] && tv[0] != tv[2]);
+        r->valid = (uint8_t)mdc__tri_distinct(tv);
         r->area = tri_area(d->q, tv);
         s.part_area[m->face_part[t]] += r->area;
         tri_normal(d->q, tv, s.tnorm + 3 * t);
