@@ -36,7 +36,7 @@ static uint64_t mix(uint64_t h, const void *p, size_t n)
     return h;
 }
 
-static uint64_t skel_hash(const mdc__skel *s)
+static uint64_t skel_hash(const mdc__skel *s, size_t nf)
 {
     uint64_t h = 1469598103934665603ULL;
     h = mix(h, s->npos, s->nn * 3 * sizeof(double));
@@ -44,6 +44,8 @@ static uint64_t skel_hash(const mdc__skel *s)
     h = mix(h, s->ev, s->ne * 2 * sizeof(uint32_t));
     h = mix(h, s->atl_off, (s->ne + 1) * sizeof(uint32_t));
     h = mix(h, s->atl, s->atl_off[s->ne] * sizeof(uint32_t));
+    h = mix(h, s->atl_area, s->ne * sizeof(double));
+    h = mix(h, s->tri_edge, nf * sizeof(uint32_t));
     return h;
 }
 
@@ -81,10 +83,10 @@ int main(int argc, char **argv)
                 return 1;
             }
             if (use_b) {
-                hb = skel_hash(&s);
+                hb = skel_hash(&s, m->nf);
                 mdc__skel_free_B(&m->alloc, &s);
             } else {
-                ha = skel_hash(&s);
+                ha = skel_hash(&s, m->nf);
                 mdc__skel_free_A(&m->alloc, &s);
             }
             t[use_b] = t1 - t0;
