@@ -1106,7 +1106,7 @@ typedef struct atl_blocks {
     double *box;     /* per block: centre[3], half extent[3] */
 } atl_blocks;
 
-static int blocks_make(const mdc__alloc *al, const mdc_mesh *m, const double *q, const mdc__skel *r,
+static int blocks_make(const mdc__alloc *al, const mdc_mesh *m, const double *q, mdc__skel *r,
                        atl_blocks *b)
 {
     size_t nb = 0, total = r->atl_off[r->ne];
@@ -1125,6 +1125,7 @@ static int blocks_make(const mdc__alloc *al, const mdc_mesh *m, const double *q,
             double lo[3] = {DBL_MAX, DBL_MAX, DBL_MAX}, hi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
             if (i1 > r->atl_off[e + 1]) i1 = r->atl_off[e + 1];
             for (uint32_t i = i0; i < i1; ++i) {
+                const uint32_t *tv = m->tri + 3 * (size_t)r->atl[i];
                 /* the ATLs list triangles from all over the mesh: ask for
                  * the corners 16 ahead and their positions 8 ahead */
                 if (i + 16 < total) PREFETCH(m->tri + 3 * (size_t)r->atl[i + 16]);
@@ -1133,12 +1134,13 @@ static int blocks_make(const mdc__alloc *al, const mdc_mesh *m, const double *q,
                     for (int c = 0; c < 3; ++c) PREFETCH(q + 3 * (size_t)t8[c]);
                 }
                 for (int c = 0; c < 3; ++c) {
-                    const double *x = q + 3 * (size_t)m->tri[3 * (size_t)r->atl[i] + (size_t)c];
+                    const double *x = q + 3 * (size_t)tv[c];
                     for (int j = 0; j < 3; ++j) {
                         if (x[j] < lo[j]) lo[j] = x[j];
                         if (x[j] > hi[j]) hi[j] = x[j];
                     }
                 }
+                r->atl_area[e] += tri_area(q, tv);
             }
             for (int j = 0; j < 3; ++j) {
                 b->box[6 * (size_t)k + (size_t)j] = 0.5 * (lo[j] + hi[j]);
@@ -1525,10 +1527,7 @@ static mdc_status contract_run(const mdc__alloc *al, const mdc_mesh *m, const do
     s.al = al;
     if (!adopt_degenerate(al, m, q, &r)) goto fail;
     for (size_t t = 0; t < m->nf; ++t)
-        if (r.tri_edge[t] != NONE) {
-            r.atl_off[r.tri_edge[t] + 1]++;
-            r.atl_area[r.tri_edge[t]] += tri_area(q, m->tri + 3 * t);
-        }
+        if (r.tri_edge[t] != NONE) r.atl_off[r.tri_edge[t] + 1]++;
     for (size_t e = 0; e < r.ne; ++e) r.atl_off[e + 1] += r.atl_off[e];
     {
         /* fill in triangle order: each list comes out sorted */
