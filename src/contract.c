@@ -519,17 +519,27 @@ static uint32_t q_pop(cstate *s, int *oom)
         /* the edges still listed here, with the keys kept in aux, become
          * the run; an edge listed twice (it left the bucket and came back)
          * is in the run after its first entry */
-        for (size_t i = 0; i < total; ++i) {
-            uint32_t e = (uint32_t)s->q.run[i], live;
-            cedge *E;
-            if (i + 48 < total) PREFETCH(&s->E[(uint32_t)s->q.run[i + 48]]);
-            E = &s->E[e];
+        {
             /* without branches: a tenth of the entries are live, at
-             * random */
-            live = (uint32_t)(EDGE_STATE(*E) == Q_LIST) & (uint32_t)(AUX_BUCKET(*E) == b);
-            E->ls |= live << 29; /* Q_LIST becomes Q_RUN */
-            s->q.run[n] = (uint64_t)(E->aux & KEY_BITS) << 32 | e;
-            n += live;
+             * random. The test reads the edge's state and key bucket as
+             * one word (ls, then aux): live when the state is Q_LIST (0)
+             * and the bucket is b. */
+            cedge *const E0 = s->E;
+            uint64_t *const run = s->q.run;
+            const uint64_t mask = (uint64_t)7 << 29 | (uint64_t)(KEY_BITS >> (QSHIFT - 32)) << QSHIFT;
+            const uint64_t want = (uint64_t)b << QSHIFT;
+            const size_t ahead = total > 48 ? total - 48 : 0;
+            for (size_t i = 0; i < total; ++i) {
+                uint32_t e = (uint32_t)run[i], live;
+                cedge *E = &E0[e];
+                uint64_t lw;
+                if (i < ahead) PREFETCH(&E0[(uint32_t)run[i + 48]]);
+                lw = E->ls | (uint64_t)E->aux << 32;
+                live = (uint32_t)((lw & mask) == want);
+                E->ls = (uint32_t)lw | live << 29; /* Q_LIST becomes Q_RUN */
+                run[n] = (lw & (uint64_t)KEY_BITS << 32) | e;
+                n += live;
+            }
         }
         sort_keys(s->q.run, s->q.tmp, n);
         s->q.rpos = 0;
