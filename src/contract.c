@@ -279,26 +279,30 @@ static uint64_t edge_key(const cstate *s, uint32_t e)
 
 /* ---- the edge queue ------------------------------------------------------ */
 
+/* Starts a new chunk for bucket B (b); returns 0 when memory ran out. */
+static int q_new_chunk(cstate *s, qbucket *B, uint32_t b)
+{
+    uint32_t c = s->q.free_chunk;
+    if (c != NONE) {
+        s->q.free_chunk = s->q.chunk[(size_t)c * CHUNK];
+    } else {
+        if (s->q.nchunk == s->q.chunk_cap &&
+            !track_grow(s, (void **)&s->q.chunk, &s->q.chunk_cap, s->q.nchunk + 1, CHUNK * sizeof(uint32_t)))
+            return 0;
+        c = (uint32_t)s->q.nchunk++;
+    }
+    if (B->tail == NONE) s->q.used[b >> 6] |= (uint64_t)1 << (b & 63);
+    s->q.chunk[(size_t)c * CHUNK] = B->tail;
+    B->tail = c;
+    B->fill = 0;
+    return 1;
+}
+
 /* Adds edge e to bucket b's entries. Returns 0 when memory ran out. */
-static int q_append(cstate *s, uint32_t b, uint32_t e)
+static MDC__ALWAYS_INLINE int q_append(cstate *s, uint32_t b, uint32_t e)
 {
     qbucket *B = &s->q.bk[b];
-    if (B->fill == CHUNK - 1) {
-        uint32_t c = s->q.free_chunk;
-        if (c != NONE) {
-            s->q.free_chunk = s->q.chunk[(size_t)c * CHUNK];
-        } else {
-            if (s->q.nchunk == s->q.chunk_cap &&
-                !track_grow(s, (void **)&s->q.chunk, &s->q.chunk_cap, s->q.nchunk + 1,
-                            CHUNK * sizeof(uint32_t)))
-                return 0;
-            c = (uint32_t)s->q.nchunk++;
-        }
-        if (B->tail == NONE) s->q.used[b >> 6] |= (uint64_t)1 << (b & 63);
-        s->q.chunk[(size_t)c * CHUNK] = B->tail;
-        B->tail = c;
-        B->fill = 0;
-    }
+    if (B->fill == CHUNK - 1 && !q_new_chunk(s, B, b)) return 0;
     s->q.chunk[(size_t)B->tail * CHUNK + 1 + B->fill++] = e;
     return 1;
 }
@@ -367,7 +371,7 @@ static void set_key(cedge *E, uint64_t k) { E->aux = (E->aux & HAS_ATL) | (uint3
 /* Stores key k in its edge's record and puts the edge where the key
  * belongs: the heap below the limit, else its bucket. Returns 0 when
  * memory ran out. */
-static int q_place(cstate *s, uint64_t k)
+static MDC__ALWAYS_INLINE int q_place(cstate *s, uint64_t k)
 {
     uint32_t e = (uint32_t)k, b = (uint32_t)(k >> QSHIFT);
     cedge *E = &s->E[e];
