@@ -899,20 +899,29 @@ static long contract_edge(cstate *s, uint32_t e0)
      * skeleton, as it was). */
     ub = s->V[u].cbeg;
     n = gone = 0;
-    for (uint32_t i = 0; i < s->V[u].ccnt; ++i) {
-        uint32_t c = s->pool[ub + i], t = CORNER_TRI(c), k = CORNER_K(c);
-        uint32_t k1 = NEXT3(k), k2 = PREV3(k), x1, x2, dies;
-        const ctri *T = &s->T[t];
-        if (T->dead) continue;
-        x1 = T->v[k1];
-        x2 = T->v[k2];
-        dies = (uint32_t)(x1 == v) | (uint32_t)(x2 == v);
-        s->pool[ub + n] = c;
-        n += dies ^ 1u;
-        gone += dies;
-        PREFETCH(&s->E[T->e[k]]);
-        s->P[x1].mark = T->e[k];
-        s->P[x2].mark = T->e[k2];
+    {
+        /* locals: the stores below are of the same type as the count and
+         * would make it (and the arrays) be read again every turn */
+        uint32_t *const pc = s->pool + ub;
+        const ctri *const T0 = s->T;
+        const cedge *const E0 = s->E;
+        vhot *const P = s->P;
+        const uint32_t cnt = s->V[u].ccnt;
+        for (uint32_t i = 0; i < cnt; ++i) {
+            uint32_t c = pc[i], t = CORNER_TRI(c), k = CORNER_K(c);
+            uint32_t k1 = NEXT3(k), k2 = PREV3(k), x1, x2, dies;
+            const ctri *T = &T0[t];
+            if (T->dead) continue;
+            x1 = T->v[k1];
+            x2 = T->v[k2];
+            dies = (uint32_t)(x1 == v) | (uint32_t)(x2 == v);
+            pc[n] = c;
+            n += dies ^ 1u;
+            gone += dies;
+            PREFETCH(&E0[T->e[k]]);
+            P[x1].mark = T->e[k];
+            P[x2].mark = T->e[k2];
+        }
     }
     s->V[u].ccnt = n;
     s->P[u].ghost = gone;
@@ -927,7 +936,7 @@ static long contract_edge(cstate *s, uint32_t e0)
      * live triangle of the merged edge's endpoints. */
     vb = s->V[v].cbeg;
     s->ndying = 0;
-    for (uint32_t i = 0; i < s->V[v].ccnt; ++i) {
+    for (uint32_t i = 0, cnt = s->V[v].ccnt; i < cnt; ++i) {
         uint32_t c = s->pool[vb + i], t = CORNER_TRI(c), k = CORNER_K(c);
         uint32_t kj[2], y1, y2;
         ctri *T = &s->T[t];
@@ -1053,18 +1062,23 @@ static long contract_edge(cstate *s, uint32_t e0)
      * corner k, are (u, corner k+1) and (corner k-1, u) */
     ub = s->V[u].cbeg;
     pu = s->P[u].pos;
-    for (uint32_t i = 0; i < s->V[u].ccnt; ++i) {
-        uint32_t c = s->pool[ub + i], t = CORNER_TRI(c), k = CORNER_K(c);
-        uint32_t k1 = NEXT3(k), k2 = PREV3(k);
-        const ctri *T = &s->T[t];
-        const uint32_t x1 = T->v[k1], x2 = T->v[k2]; /* live: see step 2 */
-        if (s->P[x1].mark != NONE) {
-            s->P[x1].mark = NONE;
-            if (!q_update(s, key_of(pu, s->P[x1].pos, T->e[k]))) return -1;
-        }
-        if (s->P[x2].mark != NONE) {
-            s->P[x2].mark = NONE;
-            if (!q_update(s, key_of(pu, s->P[x2].pos, T->e[k2]))) return -1;
+    {
+        const uint32_t cnt = s->V[u].ccnt, *const pc = s->pool + ub;
+        const ctri *const T0 = s->T;
+        vhot *const P = s->P;
+        for (uint32_t i = 0; i < cnt; ++i) {
+            uint32_t c = pc[i], t = CORNER_TRI(c), k = CORNER_K(c);
+            uint32_t k1 = NEXT3(k), k2 = PREV3(k);
+            const ctri *T = &T0[t];
+            const uint32_t x1 = T->v[k1], x2 = T->v[k2]; /* live: see step 2 */
+            if (P[x1].mark != NONE) {
+                P[x1].mark = NONE;
+                if (!q_update(s, key_of(pu, P[x1].pos, T->e[k]))) return -1;
+            }
+            if (P[x2].mark != NONE) {
+                P[x2].mark = NONE;
+                if (!q_update(s, key_of(pu, P[x2].pos, T->e[k2]))) return -1;
+            }
         }
     }
 
