@@ -416,43 +416,76 @@ static int h_live(const cstate *s, uint64_t k)
     return EDGE_STATE(*E) == Q_HEAP && (E->aux & KEY_BITS) == (uint32_t)(k >> 32);
 }
 
-/* Sorts the n keys a[] of one bucket (their bits from QSHIFT up are
- * equal): least significant byte first, up to the byte that holds bit
- * QSHIFT - 1, skipping the bytes every key shares; tmp has room for n.
- * Keys are distinct (their low bits are the edge), so the order is
- * total. */
-#define SORT_BYTES ((QSHIFT + 7) / 8)
-static void sort_keys(uint64_t *a, uint64_t *tmp, size_t n)
+/* Sorts the n keys a[] by insertion (for short ranges). */
+static void sort_insert(uint64_t *a, size_t n)
 {
-    uint32_t cnt[SORT_BYTES][256];
-    uint64_t *src = a, *dst = tmp;
-    if (n < 48) {
-        for (size_t i = 1; i < n; ++i) {
-            uint64_t k = a[i];
-            size_t j = i;
-            for (; j > 0 && a[j - 1] > k; --j) a[j] = a[j - 1];
-            a[j] = k;
-        }
-        return;
+    for (size_t i = 1; i < n; ++i) {
+        uint64_t k = a[i];
+        size_t j = i;
+        for (; j > 0 && a[j - 1] > k; --j) a[j] = a[j - 1];
+        a[j] = k;
     }
-    memset(cnt, 0, sizeof cnt);
-    for (size_t i = 0; i < n; ++i)
-        for (int d = 0; d < SORT_BYTES; ++d) cnt[d][(a[i] >> (8 * d)) & 255u]++;
-    for (int d = 0; d < SORT_BYTES; ++d) {
-        uint32_t sum = 0, *c = cnt[d];
-        uint64_t *t;
-        if (c[(src[0] >> (8 * d)) & 255u] == n) continue; /* one value: in order */
-        for (int x = 0; x < 256; ++x) {
-            uint32_t k = c[x];
-            c[x] = sum;
-            sum += k;
+}
+
+/* Sorts n keys by the bytes from `from` up to `to` (exclusive), least
+ * significant first and stably, skipping the bytes every key shares; tmp
+ * has room for n. */
+static void sort_radix(uint64_t *a, uint64_t *tmp, size_t n, int from, int to)
+{
+    uint32_t cnt[4][256];
+    uint64_t *src = a, *dst = tmp, all_or = 0, all_and = ~(uint64_t)0, vary;
+    for (size_t i = 0; i < n; ++i) {
+        all_or |= a[i];
+        all_and &= a[i];
+    }
+    vary = all_or ^ all_and;
+    while (from < to) {
+        /* up to four bytes counted in one pass */
+        int nd = 0, d[4];
+        for (; from < to && nd < 4; ++from)
+            if ((vary >> (8 * from)) & 255u) d[nd++] = from;
+        if (nd == 0) break;
+        memset(cnt, 0, (size_t)nd * sizeof cnt[0]);
+        for (size_t i = 0; i < n; ++i)
+            for (int j = 0; j < nd; ++j) cnt[j][(src[i] >> (8 * d[j])) & 255u]++;
+        for (int j = 0; j < nd; ++j) {
+            uint32_t sum = 0, *c = cnt[j];
+            uint64_t *t;
+            for (int x = 0; x < 256; ++x) {
+                uint32_t k = c[x];
+                c[x] = sum;
+                sum += k;
+            }
+            for (size_t i = 0; i < n; ++i) dst[c[(src[i] >> (8 * d[j])) & 255u]++] = src[i];
+            t = src;
+            src = dst;
+            dst = t;
         }
-        for (size_t i = 0; i < n; ++i) dst[c[(src[i] >> (8 * d)) & 255u]++] = src[i];
-        t = src;
-        src = dst;
-        dst = t;
     }
     if (src != a) memcpy(a, src, n * sizeof *a);
+}
+
+/* Sorts the n keys a[] of one bucket (their bits from QSHIFT up are
+ * equal); tmp has room for n. Keys are distinct (their low 32 bits are the
+ * edge), so the order is total. The lengths' bits below QSHIFT go first;
+ * then each run of equal lengths, rare but for regular meshes, is sorted
+ * by edge. */
+static void sort_keys(uint64_t *a, uint64_t *tmp, size_t n)
+{
+    if (n < 48) {
+        sort_insert(a, n);
+        return;
+    }
+    sort_radix(a, tmp, n, 4, (QSHIFT + 7) / 8);
+    for (size_t i = 0; i < n;) {
+        size_t j = i + 1;
+        while (j < n && (a[j] >> 32) == (a[i] >> 32)) ++j;
+        if (j - i > 1) {
+            if (j - i < 48) sort_insert(a + i, j - i);
+            else sort_radix(a + i, tmp, j - i, 0, 4);
+        }
+        i = j;
+    }
 }
 
 /* The edge with the least key; NONE when the queue is empty, and on no
