@@ -961,8 +961,9 @@ static long contract_edge(cstate *s, uint32_t e0)
     s->P[v].ghost = 0;
 
     /* 3. v's triangles, each in turn: its two edges at v, (v,x), merge
-     * into an existing (u,x), else become it (an edge that the triangle
-     * before merged is seen as merged); then the triangle, if it holds u,
+     * into an existing (u,x), else become it; x's mark tells which (the
+     * edge (u,x), from step 2 or from the triangle before that relabelled
+     * (v,x)) and whether it is done already; then the triangle, if it holds u,
      * dies onto the merged edge (u,x), else it is relabelled to u (and
      * kept at the front of v's block). Its third edge is current: only
      * edges at v merge here, and earlier merges were written into every
@@ -977,19 +978,23 @@ static long contract_edge(cstate *s, uint32_t e0)
         kj[0] = k;        /* edge (v, corner k + 1) */
         kj[1] = PREV3(k); /* edge (corner k - 1, v) */
         for (int j = 0; j < 2; ++j) {
-            uint32_t e = T->e[kj[j]], x = T->v[j ? kj[1] : NEXT3(k)], f;
-            cedge *E = &s->E[e];
-            if (x != u && EDGE_IS_LIVE(*E) && (E->v[0] == v || E->v[1] == v)) {
-                f = s->P[x].mark;
-                if (f != NONE) {
-                    merge_edge(s, e, f);
-                } else {
-                    if (E->v[0] == v) E->v[0] = u;
-                    else E->v[1] = u;
-                    s->P[x].mark = e;
-                }
+            const uint32_t e = T->e[kj[j]], x = T->v[j ? kj[1] : NEXT3(k)];
+            uint32_t f;
+            if (x == u) continue; /* (v,u) is e0 */
+            f = s->P[x].mark;
+            if (f == NONE) {
+                /* x is no neighbour of u: (v,x) becomes (u,x), and x's
+                 * mark says so to the edge's other triangle */
+                cedge *E = &s->E[e];
+                if (E->v[0] == v) E->v[0] = u;
+                else E->v[1] = u;
+                s->P[x].mark = e;
+            } else if (f != e) {
+                /* (u,x) is f: (v,x) merges into it, unless the triangle
+                 * before merged it */
+                if (EDGE_STATE(s->E[e]) != EDGE_MERGED) merge_edge(s, e, f);
+                T->e[kj[j]] = f;
             }
-            if (EDGE_STATE(*E) == EDGE_MERGED) T->e[kj[j]] = E->v[0];
         }
         y1 = T->v[NEXT3(k)];
         y2 = T->v[kj[1]];
