@@ -32,26 +32,27 @@
  *
  * The queue. Lengths leave the queue in nearly increasing order, so it is
  * bucketed by the top bits of the length's float representation (a bucket
- * spans 1/128 of an octave). Every edge above a moving limit is listed in
- * its bucket: the bucket holds its id among its entries, in chunks, and
- * the edge record keeps its key's float bits. Nothing is ever unlinked. An
- * update whose key stays in the edge's bucket only stores the key; one
- * whose key moves appends the id to the new bucket and leaves a stale
- * entry behind (an entry is live when its edge is still listed, in that
- * bucket). So an update costs O(1) and writes no record but the edge's
- * own, where a linked list wrote its two neighbours' (random lines). When
- * the edges below the limit are used up, the next non-empty bucket comes
- * up: its live entries, with their keys, are sorted (radix, O(n)) into a
- * run, and the limit moves past it; each entry is looked at once. An edge
- * of the run whose key changes leaves it for a small 4-ary heap, which
- * also takes edges that get a key below the limit; the heap is lazy too
- * (a key change pushes a new entry, and a popped entry whose edge is no
- * longer in the heap under that key is skipped). A pop takes the lesser
- * of the run's and the heap's heads. The order is exactly that of one heap
- * over all edges: every listed edge lies in a bucket at or above the
- * limit, above every key in the run and the heap. Entries number the
- * edges plus the updates, O(n) for bounded degree, so the run stays
- * O(n log n).
+ * spans 1/128 of an octave), over the 32 octaves below the longest length
+ * there can be (the diagonal of the positions' box; a shorter key, of a
+ * degenerate edge, starts in the heap). Every edge above a moving limit is
+ * listed in its bucket: the bucket holds its id among its entries, in chunks,
+ * and the edge record keeps its key's float bits. Nothing is ever unlinked.
+ * An update whose key stays in the edge's bucket only stores the key; one
+ * whose key moves appends the id to the new bucket and leaves a stale entry
+ * behind (an entry is live when its edge is still listed, in that bucket). So
+ * an update costs O(1) and writes no record but the edge's own, where a
+ * linked list wrote its two neighbours' (random lines). When the edges below
+ * the limit are used up, the next non-empty bucket comes up: its live
+ * entries, with their keys, are sorted (radix, O(n)) into a run, and the
+ * limit moves past it; each entry is looked at once. An edge of the run whose
+ * key changes leaves it for a small 4-ary heap, which also takes edges that
+ * get a key below the limit; the heap is lazy too (a key change pushes a new
+ * entry, and a popped entry whose edge is no longer in the heap under that
+ * key is skipped). A pop takes the lesser of the run's and the heap's heads.
+ * The order is exactly that of one heap over all edges: every listed edge
+ * lies in a bucket at or above the limit, above every key in the run and the
+ * heap. Entries number the edges plus the updates, O(n) for bounded degree,
+ * so the run stays O(n log n).
  *
  * Memory, not arithmetic, bounds the loop: the shortest edge of the mesh
  * can be anywhere. Because the run is sorted, the next few contractions
@@ -135,7 +136,12 @@ typedef struct cedge {
 #define KEY_BITS 0x7fffffffu /* aux: the length's float bits (sign bit 0) */
 #define AUX_BUCKET(E) (((E).aux & KEY_BITS) >> (QSHIFT - 32))
 #define QSHIFT 48 /* bucket = key >> QSHIFT: exponent and 7 mantissa bits */
-#define NBUCKET (1u << 15)
+/* Buckets cover the lengths from the longest there can be (see q_init)
+ * down 32 octaves; the rare shorter key goes to the heap. Bucket b (the
+ * key's bits from QSHIFT up) is bk[b mod NBUCKET]: the buckets in use
+ * always lie in one range of NBUCKET. */
+#define NBUCKET (32u << (55 - QSHIFT))
+#define BK(b) ((b) & (NBUCKET - 1))
 
 typedef struct qbucket {
     uint32_t tail, fill;
@@ -156,9 +162,14 @@ typedef struct equeue {
                         bucket's previous chunk, then CHUNK - 1 edges */
     size_t nchunk, chunk_cap;
     uint32_t free_chunk; /* freed chunks, linked through their first word */
-    qbucket *bk;    /* per bucket: last chunk and its fill */
+    qbucket *bk;    /* per bucket b, at BK(b): last chunk and its fill */
     uint64_t used[NBUCKET / 64]; /* buckets that may be non-empty */
-    uint32_t limit;
+    uint64_t klimit; /* keys below it go to the heap: the least key of the
+                        bucket after the run's (64-bit, as the keys are, so
+                        that the updates' 32-bit stores do not make the
+                        compiler read it again) */
+    uint32_t top;    /* the last bucket */
+    float lmax;      /* the longest length there can be (key_of clamps) */
 } equeue;
 
 #define LIVE_MASK 0x1fffffffu
@@ -254,32 +265,61 @@ static uint32_t ring_join(uint32_t *next, uint32_t a, uint32_t b)
     return b;
 }
 
-/* The key of edge e between positions a and b: its length, and e. The
- * order of a and b does not matter, bit for bit (a difference only changes
- * sign). */
-static uint64_t key_of(const double *a, const double *b, uint32_t e)
+/* The length between positions a and b, as keys hold it. The order of a
+ * and b does not matter, bit for bit (a difference only changes sign). */
+static MDC__ALWAYS_INLINE float key_len(const double *a, const double *b)
 {
     double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
     /* a nonnegative float's bits order like its value; rounding the length
      * to float makes near-equal lengths (rounding noise of rotated or
      * rescaled copies of a mesh) tie exactly, and ties break by edge id */
-    float len = (float)sqrt(dx * dx + dy * dy + dz * dz);
+    return (float)sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+/* The key of edge e between positions a and b: its length's bits, and
+ * e. */
+static uint64_t key_of(const double *a, const double *b, uint32_t e, float lmax)
+{
+    float len = key_len(a, b);
     uint32_t bits;
-    /* positions are normalized and finite; should that ever fail, a NaN's
-     * sign bit must not pick a bucket past the last */
-    if (!(len <= FLT_MAX)) len = FLT_MAX;
+    /* no length exceeds lmax (q_init); should that ever fail (positions
+     * are finite), a longer or NaN length must not pick a bucket past the
+     * last */
+    if (!(len <= lmax)) len = lmax;
     memcpy(&bits, &len, sizeof bits);
     return ((uint64_t)bits << 32) | e;
 }
 
 static uint64_t edge_key(const cstate *s, uint32_t e)
 {
-    return key_of(s->P[s->E[e].v[0]].pos, s->P[s->E[e].v[1]].pos, e);
+    return key_of(s->P[s->E[e].v[0]].pos, s->P[s->E[e].v[1]].pos, e, s->q.lmax);
 }
 
 /* ---- the edge queue ------------------------------------------------------ */
 
-/* Starts a new chunk for bucket B (b); returns 0 when memory ran out. */
+/* Readies the empty queue for lengths up to lmax: every position lies
+ * in the box of the mesh's positions (a midpoint of two stays in it), so
+ * no edge is longer than the box's diagonal, computed as key_of computes a
+ * length (rounding is monotone): the last bucket is the diagonal's. */
+static void q_init(cstate *s, float lmax)
+{
+    uint32_t bits, top;
+    if (!(lmax <= FLT_MAX)) lmax = FLT_MAX; /* never, for finite positions */
+    memcpy(&bits, &lmax, sizeof bits);
+    top = (bits & KEY_BITS) >> (QSHIFT - 32);
+    s->q.lmax = lmax;
+    s->q.top = top;
+    s->q.klimit = (uint64_t)(top + 1 >= NBUCKET ? top + 1 - NBUCKET : 0) << QSHIFT;
+    for (uint32_t b = 0; b < NBUCKET; ++b) {
+        s->q.bk[b].tail = NONE;
+        s->q.bk[b].fill = CHUNK - 1;
+    }
+    memset(s->q.used, 0, sizeof s->q.used);
+    s->q.free_chunk = NONE;
+}
+
+/* Starts a new chunk for bucket B (bk[b]); returns 0 when memory ran
+ * out. */
 static int q_new_chunk(cstate *s, qbucket *B, uint32_t b)
 {
     uint32_t c = s->q.free_chunk;
@@ -298,7 +338,9 @@ static int q_new_chunk(cstate *s, qbucket *B, uint32_t b)
     return 1;
 }
 
-/* Adds edge e to bucket b's entries. Returns 0 when memory ran out. */
+/* Adds edge e to the entries of bk[b] (its key is at least the limit, and
+ * at most the last bucket's: see key_of). Returns 0 when memory ran
+ * out. */
 static MDC__ALWAYS_INLINE int q_append(cstate *s, uint32_t b, uint32_t e)
 {
     qbucket *B = &s->q.bk[b];
@@ -373,15 +415,15 @@ static void set_key(cedge *E, uint64_t k) { E->aux = (E->aux & HAS_ATL) | (uint3
  * memory ran out. */
 static MDC__ALWAYS_INLINE int q_place(cstate *s, uint64_t k)
 {
-    uint32_t e = (uint32_t)k, b = (uint32_t)(k >> QSHIFT);
+    uint32_t e = (uint32_t)k;
     cedge *E = &s->E[e];
     set_key(E, k);
-    if (b < s->q.limit) {
+    if (k < s->q.klimit) {
         SET_STATE(*E, Q_HEAP);
         return h_push(s, k);
     }
     SET_STATE(*E, Q_LIST);
-    return q_append(s, b, e);
+    return q_append(s, BK((uint32_t)(k >> QSHIFT)), e);
 }
 
 /* Gives a queued edge its new key k. Nothing is unlinked: an entry left
@@ -495,7 +537,7 @@ static void sort_keys(uint64_t *a, uint64_t *tmp, size_t n)
 static uint32_t q_pop(cstate *s, int *oom)
 {
     for (;;) {
-        uint32_t b = s->q.limit, w, c, cnt;
+        uint32_t b = (uint32_t)(s->q.klimit >> QSHIFT), x, w, c, cnt; /* x = BK(b) */
         size_t n = 0, total = 0;
         while (s->q.size > 0 && !h_live(s, s->q.key[0])) h_pop(s);
         while (s->q.rpos < s->q.rlen) {
@@ -516,26 +558,30 @@ static uint32_t q_pop(cstate *s, int *oom)
             SET_STATE(s->E[top], Q_OUT);
             return top;
         }
-        /* the next bucket that has entries */
+        /* the next bucket that has entries, up to the last (NBUCKET is a
+         * multiple of 64, so the words of `used` hold 64 buckets in a row
+         * even where BK wraps) */
         for (;;) {
-            if (b >= NBUCKET) return NONE;
-            w = b >> 6;
-            {
-                uint64_t bits = s->q.used[w] & (~(uint64_t)0 << (b & 63));
-                if (!bits) {
-                    b = (w + 1) << 6;
-                    continue;
-                }
-                b = (w << 6) + CTZ64(bits);
+            uint64_t bits;
+            if (b > s->q.top) return NONE;
+            x = BK(b);
+            w = x >> 6;
+            bits = s->q.used[w] & (~(uint64_t)0 << (x & 63));
+            if (!bits) {
+                b = (b | 63u) + 1;
+                continue;
             }
-            if (s->q.bk[b].tail != NONE) break;
-            s->q.used[w] &= ~((uint64_t)1 << (b & 63));
+            b += CTZ64(bits) - (x & 63);
+            x = BK(b);
+            if (b > s->q.top) return NONE;
+            if (s->q.bk[x].tail != NONE) break;
+            s->q.used[w] &= ~((uint64_t)1 << (x & 63));
             ++b;
         }
-        s->q.limit = b + 1;
+        s->q.klimit = (uint64_t)(b + 1) << QSHIFT;
         /* its entries, copied out chunk by chunk (each chunk goes back to
          * the free list) */
-        for (c = s->q.bk[b].tail, cnt = s->q.bk[b].fill; c != NONE; cnt = CHUNK - 1) {
+        for (c = s->q.bk[x].tail, cnt = s->q.bk[x].fill; c != NONE; cnt = CHUNK - 1) {
             const uint32_t *ent = s->q.chunk + (size_t)c * CHUNK;
             uint32_t prev = ent[0];
             if (total + cnt > s->q.rcap) {
@@ -550,9 +596,9 @@ static uint32_t q_pop(cstate *s, int *oom)
             s->q.free_chunk = c;
             c = prev;
         }
-        s->q.bk[b].tail = NONE;
-        s->q.bk[b].fill = CHUNK - 1;
-        s->q.used[b >> 6] &= ~((uint64_t)1 << (b & 63));
+        s->q.bk[x].tail = NONE;
+        s->q.bk[x].fill = CHUNK - 1;
+        s->q.used[x >> 6] &= ~((uint64_t)1 << (x & 63));
         /* the edges still listed here, with the keys kept in aux, become
          * the run; an edge listed twice (it left the bucket and came back)
          * is in the run after its first entry */
@@ -735,18 +781,11 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
         s->q.bk = (qbucket *)(void *)(base + (at += sz[3]));
         s->pool = (uint32_t *)(void *)(base + (at += sz[4]));
     }
-    for (uint32_t b = 0; b < NBUCKET; ++b) {
-        s->q.bk[b].tail = NONE;
-        s->q.bk[b].fill = CHUNK - 1;
-    }
-    s->q.free_chunk = NONE;
     /* room for every edge's entry, and a third more for the entries the
      * updates add before their buckets come up */
     if (!track_grow(s, (void **)&s->q.chunk, &s->q.chunk_cap, ne / (CHUNK - 1) + ne / (3 * (CHUNK - 1)) + 64,
                     CHUNK * sizeof(uint32_t)))
         return 0;
-    memset(s->q.used, 0, sizeof s->q.used);
-    s->q.limit = 0;
 
     /* Triangles with a repeated vertex (only in uncleaned meshes) have no
      * area and no edge of their own to collapse onto: they stay out. */
@@ -768,15 +807,37 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
      * in the mesh's adjacency; only when some triangle stays out are they
      * counted triangle by triangle (random updates, which the adjacency
      * saves). */
-    for (size_t v = 0; v < nv; ++v) {
-        vrec *r = &s->V[v];
-        const uint32_t f0 = m->vert_face_off[v], f1 = m->vert_face_off[v + 1];
-        memcpy(s->P[v].pos, q + 3 * v, sizeof s->P[v].pos);
-        s->P[v].mark = NONE;
-        s->P[v].ghost = 0;
-        r->cbeg = 0;
-        r->ccnt = ninvalid == 0 ? f1 - f0 : 0;
-        r->node = r->vpend = NONE;
+    {
+        double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+        double lx = nv ? q[0] : 0, ly = nv ? q[1] : 0, lz = nv ? q[2] : 0, hx = lx, hy = ly, hz = lz;
+        for (size_t v = 0; v < nv; ++v) {
+            vrec *r = &s->V[v];
+            const uint32_t f0 = m->vert_face_off[v], f1 = m->vert_face_off[v + 1];
+            const double x = q[3 * v], y = q[3 * v + 1], z = q[3 * v + 2];
+            s->P[v].pos[0] = x;
+            s->P[v].pos[1] = y;
+            s->P[v].pos[2] = z;
+            /* the box, in scalars: min and max instructions */
+            lx = x < lx ? x : lx;
+            hx = x > hx ? x : hx;
+            ly = y < ly ? y : ly;
+            hy = y > hy ? y : hy;
+            lz = z < lz ? z : lz;
+            hz = z > hz ? z : hz;
+            s->P[v].mark = NONE;
+            s->P[v].ghost = 0;
+            r->cbeg = 0;
+            r->ccnt = ninvalid == 0 ? f1 - f0 : 0;
+            r->node = r->vpend = NONE;
+        }
+        /* the diagonal, as key_of computes a length */
+        lo[0] = lx;
+        lo[1] = ly;
+        lo[2] = lz;
+        hi[0] = hx;
+        hi[1] = hy;
+        hi[2] = hz;
+        q_init(s, key_len(lo, hi));
     }
     for (size_t e = 0; e < ne; ++e) {
         s->E[e].v[0] = m->edge_v[2 * e];
@@ -809,15 +870,19 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
             s->pool[r->cbeg + r->ccnt++] = CORNER(t, k);
         }
     }
-    for (size_t e = 0; e < ne; ++e) {
-        if (e + 16 < ne) {
-            /* the endpoints are anywhere in a mesh whose vertex order is
-             * scattered */
-            PREFETCH(&s->P[s->E[e + 16].v[0]]);
-            PREFETCH(&s->P[s->E[e + 16].v[1]]);
+    {
+        const float lmax = s->q.lmax;
+        for (size_t e = 0; e < ne; ++e) {
+            cedge *E = &s->E[e];
+            if (e + 16 < ne) {
+                /* the endpoints are anywhere in a mesh whose vertex order
+                 * is scattered */
+                PREFETCH(&s->P[s->E[e + 16].v[0]]);
+                PREFETCH(&s->P[s->E[e + 16].v[1]]);
+            }
+            if (!EDGE_LIVE_COUNT(*E)) SET_STATE(*E, EDGE_DEAD);
+            else if (!q_place(s, key_of(s->P[E->v[0]].pos, s->P[E->v[1]].pos, (uint32_t)e, lmax))) return 0;
         }
-        if (!EDGE_LIVE_COUNT(s->E[e])) SET_STATE(s->E[e], EDGE_DEAD);
-        else if (!q_place(s, edge_key(s, (uint32_t)e))) return 0;
     }
     return 1;
 }
@@ -1104,6 +1169,7 @@ static long contract_edge(cstate *s, uint32_t e0)
         const uint32_t cnt = s->V[u].ccnt, *const pc = s->pool + ub;
         const ctri *const T0 = s->T;
         vhot *const P = s->P;
+        const float lmax = s->q.lmax;
         for (uint32_t i = 0; i < cnt; ++i) {
             uint32_t c = pc[i], t = CORNER_TRI(c), k = CORNER_K(c);
             uint32_t k1 = NEXT3(k), k2 = PREV3(k);
@@ -1111,11 +1177,11 @@ static long contract_edge(cstate *s, uint32_t e0)
             const uint32_t x1 = T->v[k1], x2 = T->v[k2]; /* live: see step 2 */
             if (P[x1].mark != NONE) {
                 P[x1].mark = NONE;
-                if (!q_update(s, key_of(pu, P[x1].pos, T->e[k]))) return -1;
+                if (!q_update(s, key_of(pu, P[x1].pos, T->e[k], lmax))) return -1;
             }
             if (P[x2].mark != NONE) {
                 P[x2].mark = NONE;
-                if (!q_update(s, key_of(pu, P[x2].pos, T->e[k2]))) return -1;
+                if (!q_update(s, key_of(pu, P[x2].pos, T->e[k2], lmax))) return -1;
             }
         }
     }

@@ -46,11 +46,15 @@ static void set_length(cstate *s, uint32_t e, double len)
  * sorted by insertion); mode 1 repeats 16 close values per octave exactly
  * (ties, which break by id, in buckets large enough for the radix sort);
  * mode 2 packs distinct lengths into a few buckets (radix sort on length
- * bytes and id bytes). */
+ * bytes and id bytes); mode 3 spreads over 2^-40 to 2^8, past both ends
+ * of the buckets that MODE3_LMAX gives (shorter keys are in the heap from
+ * the start, longer ones clamped). */
+#define MODE3_LMAX 4.0f
 static double pick_length(uint64_t *x, int mode)
 {
     uint64_t r = next_rand(x);
     double base = (double)(1u << (r % 4));
+    if (mode == 3) return ldexp(1.0 + (double)((r >> 8) % 1000003) / 1000003.0, (int)(r % 48) - 40);
     if (mode == 1) return base * (1.0 + (double)((r >> 8) % 16) / 4096.0);
     if (mode == 2) return 1.0 + 0.01 * (double)((r >> 8) % 1000003) / 1000003.0;
     return base * (1.0 + (double)((r >> 8) % 1000003) / 1000003.0);
@@ -70,13 +74,12 @@ static int fix_init(qfix *f, uint32_t ne, uint64_t *x, int mode)
     s->pool = (uint32_t *)calloc(16, sizeof(uint32_t));
     s->T = (ctri *)calloc(1, sizeof(ctri));
     s->q.bk = (qbucket *)malloc(NBUCKET * sizeof(qbucket));
-    s->q.free_chunk = NONE;
     f->live = (uint8_t *)calloc(ne, 1);
     if (!s->P || !s->E || !s->V || !s->pool || !s->T || !s->q.bk || !f->live) return 0;
-    for (uint32_t b = 0; b < NBUCKET; ++b) {
-        s->q.bk[b].tail = NONE;
-        s->q.bk[b].fill = CHUNK - 1;
-    }
+    /* buckets from 2^-16 up to 2^16, where modes 0 to 2 start;
+     * a length that grows past the last bucket is clamped to it (and ties
+     * there, by id) */
+    q_init(s, mode == 3 ? MODE3_LMAX : 65536.0f);
     for (uint32_t e = 0; e < ne; ++e) {
         set_length(s, e, pick_length(x, mode)); /* slot 2e stays at the origin */
         s->E[e].v[0] = 2 * e;
@@ -161,6 +164,19 @@ static void run_case(uint32_t ne, uint64_t seed, int mode)
         TEST_FAIL_AT_("setup failed (out of memory)");
         return;
     }
+    if (mode == 3 && ne >= 300) {
+        /* the case is what it says: keys below the first bucket, in the
+         * heap before any pop, and lengths clamped to the last bucket's */
+        uint32_t clamped = 0, lbits;
+        const float lmax = MODE3_LMAX;
+        memcpy(&lbits, &lmax, sizeof lbits);
+        for (uint32_t e = 0; e < ne; ++e) clamped += (uint32_t)(edge_key(&f.s, e) >> 32) == lbits;
+        if (f.s.q.size == 0 || clamped == 0) {
+            fix_free(&f);
+            TEST_FAIL_AT_("%u edges: %zu keys in the heap, %u clamped", ne, f.s.q.size, clamped);
+            return;
+        }
+    }
     pops = drain(&f, &x, mode, &bad);
     fix_free(&f);
     if (pops < 0) {
@@ -172,12 +188,13 @@ static void run_case(uint32_t ne, uint64_t seed, int mode)
 }
 
 /* Small buckets (insertion sort), large ones (radix sort), distinct
- * lengths and exact ties (pick_length's modes). */
+ * lengths, exact ties and lengths past both ends of the buckets
+ * (pick_length's modes). */
 TEST(pops_come_in_key_order)
 {
     static const uint32_t sizes[] = {1, 7, 40, 300, 3000};
     for (size_t i = 0; i < sizeof sizes / sizeof sizes[0]; ++i)
-        for (int mode = 0; mode < 3; ++mode) {
+        for (int mode = 0; mode < 4; ++mode) {
             run_case(sizes[i], 0x9e3779b97f4a7c15ULL + i * 7919 + (uint64_t)mode, mode);
             if (mdc_test_g.current_failed) return;
         }
