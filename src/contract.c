@@ -1292,48 +1292,51 @@ static int cut_atl(const mdc__alloc *al, const mdc_mesh *m, const double *q, con
                    const atl_blocks *bl, uint32_t e, const double *pv, const double *d, double *len,
                    double *acc, double **pts, size_t *npts, size_t *cap)
 {
-    for (uint32_t i = r->atl_off[e]; i < r->atl_off[e + 1]; ++i) {
-        const uint32_t *tv;
-        double s3[3], pt[2][3];
-        int np2 = 0;
-        if ((i - r->atl_off[e]) % ABLOCK == 0) {
-            const double *bx = bl->box + 6 * (size_t)(bl->first[e] + (i - r->atl_off[e]) / ABLOCK);
-            double sc = (bx[0] - pv[0]) * d[0] + (bx[1] - pv[1]) * d[1] + (bx[2] - pv[2]) * d[2];
-            double ext = fabs(d[0]) * bx[3] + fabs(d[1]) * bx[4] + fabs(d[2]) * bx[5];
-            double tol = 1e-9 * (1.0 + fabs(sc) + ext);
-            if (sc - ext >= tol || sc + ext <= -tol) {
-                i += ABLOCK - 1; /* the loop's ++i moves to the next block */
-                continue;
+    const uint32_t i0 = r->atl_off[e], i1 = r->atl_off[e + 1];
+    const double px = pv[0], py = pv[1], pz = pv[2], dx0 = d[0], dy0 = d[1], dz0 = d[2];
+    for (uint32_t k0 = bl->first[e], b0 = i0; b0 < i1; ++k0, b0 += ABLOCK) {
+        const double *bx = bl->box + 6 * (size_t)k0;
+        const uint32_t b1 = i1 - b0 > ABLOCK ? b0 + ABLOCK : i1;
+        double sc = (bx[0] - pv[0]) * d[0] + (bx[1] - pv[1]) * d[1] + (bx[2] - pv[2]) * d[2];
+        double ext = fabs(d[0]) * bx[3] + fabs(d[1]) * bx[4] + fabs(d[2]) * bx[5];
+        double tol = 1e-9 * (1.0 + fabs(sc) + ext);
+        if (sc - ext >= tol || sc + ext <= -tol) continue;
+        for (uint32_t i = b0; i < b1; ++i) {
+            const uint32_t *tv = m->tri + 3 * (size_t)r->atl[i];
+            const double *x0 = q + 3 * (size_t)tv[0], *x1 = q + 3 * (size_t)tv[1], *x2 = q + 3 * (size_t)tv[2];
+            double s3[3], pt[2][3];
+            int np2 = 0, n0, n1, n2;
+            s3[0] = (x0[0] - px) * dx0 + (x0[1] - py) * dy0 + (x0[2] - pz) * dz0;
+            s3[1] = (x1[0] - px) * dx0 + (x1[1] - py) * dy0 + (x1[2] - pz) * dz0;
+            s3[2] = (x2[0] - px) * dx0 + (x2[1] - py) * dy0 + (x2[2] - pz) * dz0;
+            n0 = s3[0] < 0.0;
+            n1 = s3[1] < 0.0;
+            n2 = s3[2] < 0.0;
+            if (n0 == n1 && n1 == n2) continue; /* all on one side */
+            for (int k = 0; k < 3 && np2 < 2; ++k) {
+                int k2 = (k + 1) % 3;
+                if ((s3[k] < 0.0) != (s3[k2] < 0.0)) {
+                    const double *x = q + 3 * (size_t)tv[k], *y = q + 3 * (size_t)tv[k2];
+                    double w = s3[k] / (s3[k] - s3[k2]);
+                    for (int c = 0; c < 3; ++c) pt[np2][c] = x[c] + (y[c] - x[c]) * w;
+                    ++np2;
+                }
             }
-        }
-        tv = m->tri + 3 * (size_t)r->atl[i];
-        for (int k = 0; k < 3; ++k) {
-            const double *x = q + 3 * (size_t)tv[k];
-            s3[k] = (x[0] - pv[0]) * d[0] + (x[1] - pv[1]) * d[1] + (x[2] - pv[2]) * d[2];
-        }
-        for (int k = 0; k < 3 && np2 < 2; ++k) {
-            int k2 = (k + 1) % 3;
-            if ((s3[k] < 0.0) != (s3[k2] < 0.0)) {
-                const double *x = q + 3 * (size_t)tv[k], *y = q + 3 * (size_t)tv[k2];
-                double w = s3[k] / (s3[k] - s3[k2]);
-                for (int c = 0; c < 3; ++c) pt[np2][c] = x[c] + (y[c] - x[c]) * w;
-                ++np2;
+            if (np2 == 2) {
+                double ex = pt[1][0] - pt[0][0], ey = pt[1][1] - pt[0][1], ez = pt[1][2] - pt[0][2];
+                double l = sqrt(ex * ex + ey * ey + ez * ez);
+                *len += l;
+                for (int c = 0; c < 3; ++c) acc[c] += l * 0.5 * (pt[0][c] + pt[1][c]);
+                if (*npts + 2 > *cap) {
+                    size_t nc = *cap < 64 ? 64 : 2 * *cap;
+                    double *g = (double *)mdc__realloc_array(al, *pts, nc, 3 * sizeof(double));
+                    if (!g) return 0;
+                    *pts = g;
+                    *cap = nc;
+                }
+                memcpy(*pts + 3 * *npts, pt, sizeof pt);
+                *npts += 2;
             }
-        }
-        if (np2 == 2) {
-            double dx = pt[1][0] - pt[0][0], dy = pt[1][1] - pt[0][1], dz = pt[1][2] - pt[0][2];
-            double l = sqrt(dx * dx + dy * dy + dz * dz);
-            *len += l;
-            for (int c = 0; c < 3; ++c) acc[c] += l * 0.5 * (pt[0][c] + pt[1][c]);
-            if (*npts + 2 > *cap) {
-                size_t nc = *cap < 64 ? 64 : 2 * *cap;
-                double *g = (double *)mdc__realloc_array(al, *pts, nc, 3 * sizeof(double));
-                if (!g) return 0;
-                *pts = g;
-                *cap = nc;
-            }
-            memcpy(*pts + 3 * *npts, pt, sizeof pt);
-            *npts += 2;
         }
     }
     return 1;
