@@ -430,7 +430,7 @@ static MDC__ALWAYS_INLINE int q_place(cstate *s, uint64_t k)
  * behind is stale, and skipped when it comes up (a bucket's entry when its
  * edge is no longer listed in that bucket; the heap's when its edge is no
  * longer in the heap under that key). */
-static int q_update(cstate *s, uint64_t k)
+static MDC__ALWAYS_INLINE int q_update(cstate *s, uint64_t k)
 {
     uint32_t e = (uint32_t)k, b = (uint32_t)(k >> QSHIFT);
     cedge *E = &s->E[e];
