@@ -54,12 +54,14 @@
  * heap. Entries number the edges plus the updates, O(n) for bounded degree,
  * so the run stays O(n log n).
  *
- * Memory, not arithmetic, bounds the loop: the shortest edge of the mesh
- * can be anywhere. Because the run is sorted, the next few contractions
- * are known (all but about 4% of the pops on the dragon come from the
- * run), so their loads go in a pipeline, one stage per contraction (see
- * prefetch_ahead); a bucket that comes up asks for its entries' edge
- * records well ahead of reading them.
+ * On a large mesh memory, not arithmetic, bounds the loop: the shortest
+ * edge of the mesh can be anywhere. (On one that fits in the caches, the
+ * instructions do: the hot walks keep their arrays and counts in locals,
+ * and the queue's functions are inlined.) Because the run is sorted, the
+ * next few contractions are known (all but about 4% of the pops on the
+ * dragon come from the run), so their loads go in a pipeline, one stage per
+ * contraction (see prefetch_ahead); a bucket that comes up asks for its
+ * entries' edge records well ahead of reading them.
  *
  * Dead corners are dropped the next time their block is walked, so each is
  * paid for once; those of the triangles a contraction kills leave u's block
