@@ -1027,14 +1027,14 @@ static long contract_edge(cstate *s, uint32_t e0)
     s->P[u].ghost = gone;
     s->P[v].ghost = 0;
 
-    /* 3. v's triangles, each in turn: its two edges at v, (v,x), merge
-     * into an existing (u,x), else become it; x's mark tells which (the
-     * edge (u,x), from step 2 or from the triangle before that relabelled
-     * (v,x)) and whether it is done already; then the triangle, if it holds u,
-     * dies onto the merged edge (u,x), else it is relabelled to u (and
-     * kept at the front of v's block). Its third edge is current: only
-     * edges at v merge here, and earlier merges were written into every
-     * live triangle of the merged edge's endpoints. */
+    /* 3. v's triangles, each in turn: its two edges at v, (v,x), merge into
+     * an existing (u,x), else become it; x's mark tells which (the edge
+     * (u,x), from step 2 or from the triangle before that relabelled (v,x))
+     * and whether it is done already; then the triangle, if it holds u, dies
+     * onto the merged edge (u,x), else it is relabelled to u (and kept at
+     * the front of v's block). Its third edge is current: only edges at v
+     * merge here, and earlier merges were written into every live triangle
+     * of the merged edge's endpoints. */
     vb = s->V[v].cbeg;
     s->ndying = 0;
     for (uint32_t i = 0, cnt = s->V[v].ccnt; i < cnt; ++i) {
@@ -1232,7 +1232,10 @@ static double tri_area(const double *q, const uint32_t *t)
 }
 
 /* ATLs are cut in blocks of ABLOCK triangles (in ATL order), each with its
- * bounding box, so that a plane skips the blocks it cannot cross. */
+ * bounding box, so that a plane skips the blocks it cannot cross.
+ * blocks_make also sums each ATL's area into r->atl_area (zero before):
+ * its pass reads every ATL triangle's positions, in ATL order, which is
+ * the triangle order of the sums. */
 #define ABLOCK 32u
 
 typedef struct atl_blocks {
@@ -1471,7 +1474,8 @@ done:
  * the axis passes; an end is treated alike with the plane across its only
  * edge. Junctions keep their place, and so does a vertex whose cut is not a
  * loop or whose loop centre lies farther than 1.5 radii away (the plane met
- * something else). Positions only move; the graph is unchanged. */
+ * something else). Positions only move; the graph is unchanged. The ATL
+ * areas are summed here too (blocks_make). */
 static int recentre(const mdc__alloc *al, const mdc_mesh *m, const double *q, mdc__skel *r)
 {
     uint32_t *deg = (uint32_t *)mdc__calloc_array(al, r->nn ? r->nn : 1, sizeof(uint32_t));
@@ -1664,7 +1668,7 @@ static mdc_status contract_run(const mdc__alloc *al, const mdc_mesh *m, const do
     s.al = al;
     if (!adopt_degenerate(al, m, q, &r)) goto fail;
     for (size_t t = 0; t < m->nf; ++t)
-        if (r.tri_edge[t] != NONE) r.atl_off[r.tri_edge[t] + 1]++;
+        if (r.tri_edge[t] != NONE) r.atl_off[r.tri_edge[t] + 1]++; /* areas: blocks_make */
     for (size_t e = 0; e < r.ne; ++e) r.atl_off[e + 1] += r.atl_off[e];
     {
         /* fill in triangle order: each list comes out sorted */
