@@ -810,7 +810,6 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
      * counted triangle by triangle (random updates, which the adjacency
      * saves). */
     {
-        double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
         double lx = nv ? q[0] : 0, ly = nv ? q[1] : 0, lz = nv ? q[2] : 0, hx = lx, hy = ly, hz = lz;
         for (size_t v = 0; v < nv; ++v) {
             vrec *r = &s->V[v];
@@ -832,14 +831,11 @@ static int setup(cstate *s, const mdc_mesh *m, const double *q)
             r->ccnt = ninvalid == 0 ? f1 - f0 : 0;
             r->node = r->vpend = NONE;
         }
-        /* the diagonal, as key_of computes a length */
-        lo[0] = lx;
-        lo[1] = ly;
-        lo[2] = lz;
-        hi[0] = hx;
-        hi[1] = hy;
-        hi[2] = hz;
-        q_init(s, key_len(lo, hi));
+        {
+            /* the diagonal, as key_of computes a length */
+            const double lo[3] = {lx, ly, lz}, hi[3] = {hx, hy, hz};
+            q_init(s, key_len(lo, hi));
+        }
     }
     for (size_t e = 0; e < ne; ++e) {
         s->E[e].v[0] = m->edge_v[2 * e];
