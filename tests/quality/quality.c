@@ -3,10 +3,18 @@
  * ground-truth parts, and against the mean over a PSB model's humans.
  *
  *   quality [--decomposer NAME]... [--faces N[,N...]] [--seed S]
- *           [--shapes NAME[,NAME...]] [--psb-dir DIR] [--no-psb] [--no-shapes]
+ *           [--shapes NAME[,NAME...]] [--psb-dir DIR]... [--no-psb]
+ *           [--no-shapes] [--param NAME=VALUE]... [--cv GRID]
  *           [--max-ri X] [--max-ri-mean X] [--psb-ri-mean LO:HI]
- *           [--shapes-ri-mean LO:HI] [--exact-parts] [--require-psb]
- *           [--json] [--list]
+ *           [--max-category-ri X] [--shapes-ri-mean LO:HI] [--exact-parts]
+ *           [--require-psb] [--json] [--list]
+ *
+ * PSB folders are read in either layout (tests/quality/qcommon.h); the
+ * table then has a row per model, a row per category (the mean over its
+ * models) and the means over models and over categories. --cv GRID scores
+ * leave-one-category-out cross-validation over a grid of parameter sets:
+ * for each category, the set with the least mean RI over the models of the
+ * other categories is chosen, and scores the held-out category's models.
  *
  * Thresholds make it a test: any one missed prints a FAIL line on stderr
  * and the exit status is 1. Public API only. */
@@ -15,6 +23,7 @@
 #include "meshdecomp/meshdecomp_experimental.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,7 +32,8 @@
 /* ---- decomposers ---------------------------------------------------------- */
 
 /* A decomposer writes one label per input face of the mesh. */
-typedef mdc_status (*decomposer_fn)(const mdc_mesh *mesh, uint32_t *labels, mdc_diag *diag);
+typedef mdc_status (*decomposer_fn)(const mdc_mesh *mesh, const mdc_decomp_params *params,
+                                    uint32_t *labels, mdc_diag *diag);
 
 typedef struct decomposer {
     const char *name;
@@ -31,28 +41,34 @@ typedef struct decomposer {
     const char *about;
 } decomposer;
 
-static mdc_status decompose_one(const mdc_mesh *mesh, uint32_t *labels, mdc_diag *diag)
+static mdc_status decompose_one(const mdc_mesh *mesh, const mdc_decomp_params *params,
+                                uint32_t *labels, mdc_diag *diag)
 {
     (void)diag;
+    (void)params;
     memset(labels, 0, mdc_mesh_input_face_count(mesh) * sizeof *labels);
     return MDC_OK;
 }
 
-static mdc_status decompose_parts(const mdc_mesh *mesh, uint32_t *labels, mdc_diag *diag)
+static mdc_status decompose_parts(const mdc_mesh *mesh, const mdc_decomp_params *params,
+                                  uint32_t *labels, mdc_diag *diag)
 {
     const uint32_t *rep = mdc_mesh_input_face_map(mesh), *part = mdc_mesh_triangle_parts(mesh);
     (void)diag;
+    (void)params;
     for (size_t f = 0; f < mdc_mesh_input_face_count(mesh); ++f)
         labels[f] = rep[f] == MDC_MESH_NONE ? 0 : part[rep[f]];
     return MDC_OK;
 }
 
-/* The library's decomposer with its default parameters. */
-static mdc_status decompose_li2001(const mdc_mesh *mesh, uint32_t *labels, mdc_diag *diag)
+/* The library's decomposer, with its default parameters unless --param
+ * or --cv set some. */
+static mdc_status decompose_li2001(const mdc_mesh *mesh, const mdc_decomp_params *params,
+                                   uint32_t *labels, mdc_diag *diag)
 {
     mdc_decomp *dc = NULL;
     const uint32_t *l;
-    mdc_status st = mdc_decompose(mesh, NULL, &dc, diag);
+    mdc_status st = mdc_decompose(mesh, params, &dc, diag);
     if (st != MDC_OK) return st;
     l = mdc_decomp_face_labels(dc);
     if (l) memcpy(labels, l, mdc_mesh_input_face_count(mesh) * sizeof *labels);
@@ -66,18 +82,86 @@ static mdc_status decompose_li2001(const mdc_mesh *mesh, uint32_t *labels, mdc_d
 static const decomposer decomposers[] = {
     {"one", decompose_one, "every face in one segment"},
     {"parts", decompose_parts, "one segment per connected part"},
-    {"li2001", decompose_li2001, "mdc_decompose with default parameters"},
+    {"li2001", decompose_li2001, "mdc_decompose (default parameters unless --param)"},
 };
 #define DECOMPOSER_COUNT (sizeof decomposers / sizeof decomposers[0])
+
+/* ---- parameters ----------------------------------------------------------- */
+
+/* The fields of mdc_decomp_params that --param and --cv may set. */
+typedef struct param_field {
+    const char *name;
+    size_t offset;
+    int kind; /* 0 double, 1 uint32_t, 2 int, 3 enum (int-sized) */
+} param_field;
+
+#define PF(name, kind) {#name, offsetof(mdc_decomp_params, name), kind}
+static const param_field param_fields[] = {
+    PF(fixed_step, 0),         PF(smoothing_width, 1),   PF(max_turn_degrees, 0),
+    PF(critical_jump, 0),      PF(noise_threshold, 0),   PF(min_component_area, 0),
+    PF(split_cut_triangles, 2), PF(advance, 3),          PF(measure, 3),
+    PF(smoothing, 3),
+};
+#undef PF
+#define PARAM_FIELD_COUNT (sizeof param_fields / sizeof param_fields[0])
+
+/* Sets one "name=value" on p; 0 on an unknown name or a bad value. */
+static int param_set(mdc_decomp_params *p, const char *s, size_t len)
+{
+    char buf[128], *eq, *e;
+    double x;
+    if (len >= sizeof buf) return 0;
+    memcpy(buf, s, len);
+    buf[len] = '\0';
+    eq = strchr(buf, '=');
+    if (!eq) return 0;
+    *eq = '\0';
+    x = strtod(eq + 1, &e);
+    if (e == eq + 1 || *e != '\0' || !isfinite(x)) return 0;
+    for (size_t i = 0; i < PARAM_FIELD_COUNT; ++i) {
+        char *field;
+        if (strcmp(param_fields[i].name, buf) != 0) continue;
+        field = (char *)p + param_fields[i].offset;
+        switch (param_fields[i].kind) {
+        case 0: memcpy(field, &x, sizeof x); break;
+        case 1: {
+            uint32_t u = (uint32_t)(x < 0 ? 0 : x > 4e9 ? 4e9 : x);
+            memcpy(field, &u, sizeof u);
+            break;
+        }
+        default: {
+            int v = (int)(x < -1e9 ? -1e9 : x > 1e9 ? 1e9 : x);
+            memcpy(field, &v, sizeof v);
+            break;
+        }
+        }
+        return 1;
+    }
+    return 0;
+}
+
+/* Applies a comma list of name=value to p. */
+static int params_apply(mdc_decomp_params *p, const char *list)
+{
+    while (*list) {
+        const char *e = strchr(list, ',');
+        size_t len = e ? (size_t)(e - list) : strlen(list);
+        if (len && !param_set(p, list, len)) return 0;
+        if (!e) break;
+        list = e + 1;
+    }
+    return 1;
+}
 
 /* ---- results -------------------------------------------------------------- */
 
 typedef struct row {
     char group[8];  /* "shape" or "psb" */
     char name[64];
+    char category[32];
     size_t faces;
     uint32_t expected, found;
-    double ri, hd, cd;
+    double ri, hd, cd, gce, lce;
     double seconds; /* decomposer time */
 } row;
 
@@ -101,30 +185,73 @@ static row *rows_add(rows *r)
 
 typedef struct means {
     size_t n, ncd;
-    double ri, hd, cd;
+    double ri, hd, cd, gce, lce, found, expected, seconds;
 } means;
 
-static means means_of(const rows *r, const char *group)
+/* Means over the rows of `group` (and of `category`, unless NULL). */
+static means means_of(const rows *r, const char *group, const char *category)
 {
     means m;
     memset(&m, 0, sizeof m);
     for (size_t i = 0; i < r->n; ++i) {
-        if (strcmp(r->v[i].group, group) != 0) continue;
-        m.ri += r->v[i].ri;
-        m.hd += r->v[i].hd;
-        if (!isnan(r->v[i].cd)) {
-            m.cd += r->v[i].cd;
+        const row *x = &r->v[i];
+        if (strcmp(x->group, group) != 0) continue;
+        if (category && strcmp(x->category, category) != 0) continue;
+        m.ri += x->ri;
+        m.hd += x->hd;
+        m.gce += x->gce;
+        m.lce += x->lce;
+        m.found += x->found;
+        m.expected += x->expected;
+        m.seconds += x->seconds;
+        if (!isnan(x->cd)) {
+            m.cd += x->cd;
             m.ncd++;
         }
         m.n++;
     }
-    m.ri = m.n ? m.ri / (double)m.n : NAN;
-    m.hd = m.n ? m.hd / (double)m.n : NAN;
+    if (m.n) {
+        double n = (double)m.n;
+        m.ri /= n;
+        m.hd /= n;
+        m.gce /= n;
+        m.lce /= n;
+        m.found /= n;
+        m.expected /= n;
+    } else {
+        m.ri = m.hd = m.gce = m.lce = m.found = m.expected = NAN;
+    }
     m.cd = m.ncd ? m.cd / (double)m.ncd : NAN;
     return m;
 }
 
+/* The distinct categories of the psb rows, in first-seen order. */
+static size_t categories_of(const rows *r, const char **out, size_t cap)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < r->n; ++i) {
+        size_t k;
+        if (strcmp(r->v[i].group, "psb") != 0) continue;
+        for (k = 0; k < n; ++k)
+            if (strcmp(out[k], r->v[i].category) == 0) break;
+        if (k == n && n < cap) out[n++] = r->v[i].category;
+    }
+    return n;
+}
+
+/* The mean over categories of the category means. */
+static double category_mean_ri(const rows *r)
+{
+    const char *cats[256];
+    size_t n = categories_of(r, cats, 256);
+    double s = 0;
+    for (size_t k = 0; k < n; ++k) s += means_of(r, "psb", cats[k]).ri;
+    return n ? s / (double)n : NAN;
+}
+
 /* ---- options -------------------------------------------------------------- */
+
+#define MAX_PSB_DIRS 8
 
 typedef struct options {
     int use[DECOMPOSER_COUNT];
@@ -132,9 +259,12 @@ typedef struct options {
     size_t nfaces;
     uint64_t seed;
     const char *shapes; /* comma list or NULL: all */
-    const char *psb_dir;
+    const char *psb_dirs[MAX_PSB_DIRS];
+    size_t npsb_dirs;
+    const char *cv; /* ';'-separated parameter sets, or NULL */
+    mdc_decomp_params params;
     int psb, run_shapes, json, exact_parts, require_psb;
-    double max_ri, max_ri_mean;
+    double max_ri, max_ri_mean, max_category_ri;
     double psb_lo, psb_hi, shapes_lo, shapes_hi;
 } options;
 
@@ -145,11 +275,21 @@ static void usage(FILE *f)
           "  --faces N[,N...]     synthetic shape sizes in triangles (default 10000)\n"
           "  --seed S             shape pose seed (default 0: canonical pose)\n"
           "  --shapes A,B,...     only these shapes (default: every shape)\n"
-          "  --psb-dir DIR        PSB models and seg/ (default ../shared/data/meshes)\n"
+          "  --psb-dir DIR        a PSB folder, either layout (repeatable; default\n"
+          "                       ../shared/data/meshes)\n"
           "  --no-psb, --no-shapes\n"
+          "  --param NAME=VALUE   set a field of mdc_decomp_params (repeatable; comma\n"
+          "                       lists too): ",
+          f);
+    for (size_t i = 0; i < PARAM_FIELD_COUNT; ++i)
+        fprintf(f, "%s%s", param_fields[i].name, i + 1 < PARAM_FIELD_COUNT ? ", " : "\n");
+    fputs("  --cv GRID            leave-one-category-out cross-validation over the\n"
+          "                       parameter sets of GRID, ';'-separated, each a comma\n"
+          "                       list of NAME=VALUE (an empty set is the defaults)\n"
           "  --max-ri X           fail when a row's RI exceeds X\n"
           "  --max-ri-mean X      fail when a group's mean RI exceeds X\n"
           "  --psb-ri-mean LO:HI  fail unless the PSB mean RI lies in [LO, HI]\n"
+          "  --max-category-ri X  fail when a PSB category's mean RI exceeds X\n"
           "  --shapes-ri-mean LO:HI  the same for the synthetic shapes\n"
           "  --exact-parts        fail when a shape's found parts differ from expected\n"
           "  --require-psb        fail when no PSB model is found (default: skip)\n"
@@ -216,8 +356,8 @@ static double now(void)
 }
 
 /* Runs one decomposer on `mesh` and scores it against refs; fills r. */
-static int score(const decomposer *dc, const mdc_mesh *mesh, const uint32_t *const *refs,
-                 size_t nref, row *r, char *err, size_t err_size)
+static int score(const decomposer *dc, const mdc_decomp_params *params, const mdc_mesh *mesh,
+                 const uint32_t *const *refs, size_t nref, row *r, char *err, size_t err_size)
 {
     size_t n = mdc_mesh_input_face_count(mesh);
     uint32_t *labels = (uint32_t *)calloc(n ? n : 1, sizeof *labels);
@@ -230,7 +370,7 @@ static int score(const decomposer *dc, const mdc_mesh *mesh, const uint32_t *con
         return 0;
     }
     t0 = now();
-    st = dc->fn(mesh, labels, &d);
+    st = dc->fn(mesh, params, labels, &d);
     r->seconds = now() - t0;
     if (st != MDC_OK) {
         snprintf(err, err_size, "decomposer %s: %s", dc->name, d.message);
@@ -250,6 +390,8 @@ static int score(const decomposer *dc, const mdc_mesh *mesh, const uint32_t *con
     r->ri = mean.rand_index;
     r->hd = mean.hamming;
     r->cd = mean.cut_discrepancy;
+    r->gce = mean.gce;
+    r->lce = mean.lce;
     return 1;
 }
 
@@ -296,7 +438,7 @@ static int run_shapes(const decomposer *dc, const options *o, rows *out, size_t 
             if (ok) {
                 strcpy(r->group, "shape");
                 snprintf(r->name, sizeof r->name, "%s", shape->name);
-                ok = score(dc, mesh, refs, 1, r, err, err_size);
+                ok = score(dc, &o->params, mesh, refs, 1, r, err, err_size);
                 r->expected = shape->part_count;
             } else {
                 snprintf(err, err_size, "out of memory");
@@ -308,26 +450,39 @@ static int run_shapes(const decomposer *dc, const options *o, rows *out, size_t 
     return 1;
 }
 
-static int run_psb(const decomposer *dc, const options *o, rows *out, char *err, size_t err_size)
+/* Scores dc on every model of the PSB folders; params NULL: o->params. */
+static int run_psb(const decomposer *dc, const options *o, const mdc_decomp_params *params,
+                   rows *out, char *err, size_t err_size)
 {
-    for (size_t i = 0; i < psb_model_count(); ++i) {
-        psb_model pm;
-        row *r;
-        int got = psb_load(o->psb_dir, psb_model_name(i), &pm, err, err_size), ok;
-        if (got == 0) continue;
-        if (got < 0) return 0;
-        r = rows_add(out);
-        ok = r != NULL;
-        if (ok) {
-            strcpy(r->group, "psb");
-            snprintf(r->name, sizeof r->name, "%s", pm.name);
-            ok = score(dc, pm.mesh, (const uint32_t *const *)pm.humans, pm.human_count, r, err,
-                       err_size);
-        } else {
-            snprintf(err, err_size, "out of memory");
+    for (size_t di = 0; di < o->npsb_dirs; ++di) {
+        psb_set set;
+        if (psb_set_open(o->psb_dirs[di], &set, err, err_size) < 0) return 0;
+        for (size_t i = 0; i < set.n; ++i) {
+            psb_model pm;
+            row *r;
+            int ok;
+            if (psb_load_entry(&set.v[i], &pm, err, err_size) < 0) {
+                psb_set_close(&set);
+                return 0;
+            }
+            r = rows_add(out);
+            ok = r != NULL;
+            if (ok) {
+                strcpy(r->group, "psb");
+                snprintf(r->name, sizeof r->name, "%s", pm.name);
+                snprintf(r->category, sizeof r->category, "%s", pm.category);
+                ok = score(dc, params ? params : &o->params, pm.mesh,
+                           (const uint32_t *const *)pm.humans, pm.human_count, r, err, err_size);
+            } else {
+                snprintf(err, err_size, "out of memory");
+            }
+            psb_free(&pm);
+            if (!ok) {
+                psb_set_close(&set);
+                return 0;
+            }
         }
-        psb_free(&pm);
-        if (!ok) return 0;
+        psb_set_close(&set);
     }
     return 1;
 }
@@ -345,30 +500,61 @@ static void print_num(double x, int json)
     }
 }
 
+static void print_metrics(double ri, double hd, double cd, double gce, double lce)
+{
+    print_num(ri, 0);
+    print_num(hd, 0);
+    print_num(cd, 0);
+    print_num(gce, 0);
+    print_num(lce, 0);
+}
+
 static void print_table(const decomposer *dc, const rows *r)
 {
     const char *groups[2] = {"shape", "psb"};
+    const char *cats[256];
+    size_t ncat = categories_of(r, cats, 256);
     printf("decomposer %s (%s)\n", dc->name, dc->about);
-    printf("%-6s %-16s %8s %8s %6s %8s %8s %8s\n", "group", "name", "faces", "expected", "found",
-           "RI", "HD", "CD");
+    printf("%-6s %-16s %-10s %8s %8s %6s %8s %8s %8s %8s %8s\n", "group", "name", "category",
+           "faces", "expected", "found", "RI", "HD", "CD", "GCE", "LCE");
     for (int g = 0; g < 2; ++g) {
-        means m = means_of(r, groups[g]);
+        means m = means_of(r, groups[g], NULL);
         if (m.n == 0) continue;
         for (size_t i = 0; i < r->n; ++i) {
             const row *x = &r->v[i];
             if (strcmp(x->group, groups[g]) != 0) continue;
-            printf("%-6s %-16s %8zu %8u %6u", x->group, x->name, x->faces, (unsigned)x->expected,
-                   (unsigned)x->found);
-            print_num(x->ri, 0);
-            print_num(x->hd, 0);
-            print_num(x->cd, 0);
+            printf("%-6s %-16s %-10s %8zu %8u %6u", x->group, x->name, x->category, x->faces,
+                   (unsigned)x->expected, (unsigned)x->found);
+            print_metrics(x->ri, x->hd, x->cd, x->gce, x->lce);
             printf("\n");
         }
-        printf("%-6s %-16s %8s %8s %6s", "mean", g == 0 ? "shapes" : "psb", "", "", "");
-        print_num(m.ri, 0);
-        print_num(m.hd, 0);
-        print_num(m.cd, 0);
-        printf("   (%zu rows)\n", m.n);
+        printf("%-6s %-27s %8s %8.1f %6.1f", "mean", g == 0 ? "shapes" : "psb models", "",
+               m.expected, m.found);
+        print_metrics(m.ri, m.hd, m.cd, m.gce, m.lce);
+        printf("   (%zu rows, %.2f s)\n", m.n, m.seconds);
+    }
+    if (ncat > 1) {
+        double s[5] = {0, 0, 0, 0, 0}, ncd = 0;
+        printf("\n%-6s %-27s %8s %8s %6s %8s %8s %8s %8s %8s\n", "", "category", "models",
+               "humans", "found", "RI", "HD", "CD", "GCE", "LCE");
+        for (size_t k = 0; k < ncat; ++k) {
+            means m = means_of(r, "psb", cats[k]);
+            printf("%-6s %-27s %8zu %8.1f %6.1f", "cat", cats[k], m.n, m.expected, m.found);
+            print_metrics(m.ri, m.hd, m.cd, m.gce, m.lce);
+            printf("\n");
+            s[0] += m.ri;
+            s[1] += m.hd;
+            if (!isnan(m.cd)) {
+                s[2] += m.cd;
+                ncd += 1;
+            }
+            s[3] += m.gce;
+            s[4] += m.lce;
+        }
+        printf("%-6s %-27s %8zu %8s %6s", "mean", "over categories", ncat, "", "");
+        print_metrics(s[0] / (double)ncat, s[1] / (double)ncat, ncd ? s[2] / ncd : NAN,
+                      s[3] / (double)ncat, s[4] / (double)ncat);
+        printf("\n");
     }
 }
 
@@ -382,6 +568,8 @@ static void print_json(const decomposer *dc, const rows *r, int first)
         const row *x = &r->v[i];
         printf("%s\n    {\"group\": \"%s\", \"name\": ", i ? "," : "", x->group);
         json_string(stdout, x->name);
+        printf(", \"category\": ");
+        json_string(stdout, x->category);
         printf(", \"faces\": %zu, \"expected\": %u, \"found\": %u, \"RI\": ", x->faces,
                (unsigned)x->expected, (unsigned)x->found);
         print_num(x->ri, 1);
@@ -389,20 +577,116 @@ static void print_json(const decomposer *dc, const rows *r, int first)
         print_num(x->hd, 1);
         printf(", \"CD\": ");
         print_num(x->cd, 1);
+        printf(", \"GCE\": ");
+        print_num(x->gce, 1);
+        printf(", \"LCE\": ");
+        print_num(x->lce, 1);
         printf(", \"seconds\": %.4f}", x->seconds);
     }
     printf("],\n   \"means\": {");
     for (int g = 0; g < 2; ++g) {
-        means m = means_of(r, groups[g]);
+        means m = means_of(r, groups[g], NULL);
         printf("%s\"%s\": {\"rows\": %zu, \"RI\": ", g ? ", " : "", g == 0 ? "shapes" : "psb", m.n);
         print_num(m.ri, 1);
         printf(", \"HD\": ");
         print_num(m.hd, 1);
         printf(", \"CD\": ");
         print_num(m.cd, 1);
+        printf(", \"GCE\": ");
+        print_num(m.gce, 1);
+        printf(", \"LCE\": ");
+        print_num(m.lce, 1);
         printf("}");
     }
+    printf(", \"psb_categories_RI\": ");
+    print_num(category_mean_ri(r), 1);
     printf("}}");
+}
+
+/* ---- cross-validation ------------------------------------------------------ */
+
+/* Leave-one-category-out over the parameter sets of o->cv: prints, for each
+ * held-out category, the set chosen on the others and the held-out score,
+ * then the cross-validated means. Returns 0 on failure (message in err). */
+static int run_cv(const decomposer *dc, const options *o, char *err, size_t err_size)
+{
+    rows grid[64];
+    const char *specs[64];
+    size_t spec_len[64], nset = 0;
+    const char *p = o->cv;
+    const char *cats[256];
+    size_t ncat;
+    double total = 0, cat_total = 0;
+    size_t total_n = 0;
+    int ok = 1;
+    for (;;) {
+        const char *e = strchr(p, ';');
+        if (nset == 64) {
+            snprintf(err, err_size, "--cv: more than 64 parameter sets");
+            return 0;
+        }
+        specs[nset] = p;
+        spec_len[nset++] = e ? (size_t)(e - p) : strlen(p);
+        if (!e) break;
+        p = e + 1;
+    }
+    memset(grid, 0, sizeof grid);
+    for (size_t s = 0; s < nset && ok; ++s) {
+        mdc_decomp_params prm = o->params;
+        char spec[512];
+        if (spec_len[s] >= sizeof spec) {
+            snprintf(err, err_size, "--cv: parameter set %zu too long", s);
+            ok = 0;
+            break;
+        }
+        memcpy(spec, specs[s], spec_len[s]);
+        spec[spec_len[s]] = '\0';
+        if (!params_apply(&prm, spec)) {
+            snprintf(err, err_size, "--cv: bad parameter set '%s'", spec);
+            ok = 0;
+            break;
+        }
+        ok = run_psb(dc, o, &prm, &grid[s], err, err_size);
+        if (ok)
+            printf("cv set %-2zu %-40s mean RI %.4f over %zu models, %.4f over categories\n", s,
+                   spec[0] ? spec : "(defaults)", means_of(&grid[s], "psb", NULL).ri,
+                   grid[s].n, category_mean_ri(&grid[s]));
+    }
+    if (!ok) {
+        for (size_t s = 0; s < nset; ++s) free(grid[s].v);
+        return 0;
+    }
+    ncat = categories_of(&grid[0], cats, 256);
+    for (size_t k = 0; k < ncat; ++k) {
+        size_t best = 0;
+        double best_ri = INFINITY;
+        means held;
+        for (size_t s = 0; s < nset; ++s) {
+            /* the mean over the models of every other category */
+            double sum = 0;
+            size_t n = 0;
+            for (size_t i = 0; i < grid[s].n; ++i) {
+                if (strcmp(grid[s].v[i].category, cats[k]) == 0) continue;
+                sum += grid[s].v[i].ri;
+                ++n;
+            }
+            if (n && sum / (double)n < best_ri) {
+                best_ri = sum / (double)n;
+                best = s;
+            }
+        }
+        held = means_of(&grid[best], "psb", cats[k]);
+        printf("cv held out %-10s chose set %-2zu (train RI %.4f): held-out RI %.4f over %zu\n",
+               cats[k], best, best_ri, held.ri, held.n);
+        total += held.ri * (double)held.n;
+        total_n += held.n;
+        cat_total += held.ri;
+    }
+    printf("cv mean RI %.4f over %zu models, %.4f over %zu categories\n",
+           total_n ? total / (double)total_n : NAN, total_n,
+           ncat ? cat_total / (double)ncat : NAN, ncat);
+    for (size_t s = 0; s < nset; ++s) free(grid[s].v);
+    return 1;
 }
 
 /* ---- thresholds ----------------------------------------------------------- */
@@ -410,7 +694,9 @@ static void print_json(const decomposer *dc, const rows *r, int first)
 static int check(const decomposer *dc, const options *o, const rows *r)
 {
     int failures = 0;
-    means ms = means_of(r, "shape"), mp = means_of(r, "psb");
+    means ms = means_of(r, "shape", NULL), mp = means_of(r, "psb", NULL);
+    const char *cats[256];
+    size_t ncat = categories_of(r, cats, 256);
     for (size_t i = 0; i < r->n; ++i) {
         const row *x = &r->v[i];
         if (x->ri > o->max_ri) {
@@ -421,6 +707,14 @@ static int check(const decomposer *dc, const options *o, const rows *r)
         if (o->exact_parts && strcmp(x->group, "shape") == 0 && x->found != x->expected) {
             fprintf(stderr, "FAIL %s: shape %s (%zu faces): found %u parts, expected %u\n",
                     dc->name, x->name, x->faces, (unsigned)x->found, (unsigned)x->expected);
+            ++failures;
+        }
+    }
+    for (size_t k = 0; k < ncat; ++k) {
+        means m = means_of(r, "psb", cats[k]);
+        if (m.ri > o->max_category_ri) {
+            fprintf(stderr, "FAIL %s: category %s: mean RI %.4f > %.4f\n", dc->name, cats[k],
+                    m.ri, o->max_category_ri);
             ++failures;
         }
     }
@@ -443,7 +737,7 @@ static int check(const decomposer *dc, const options *o, const rows *r)
         ++failures;
     }
     if (o->psb && mp.n == 0 && o->require_psb) {
-        fprintf(stderr, "FAIL %s: no PSB model in %s\n", dc->name, o->psb_dir);
+        fprintf(stderr, "FAIL %s: no PSB model in the PSB folders\n", dc->name);
         ++failures;
     }
     return failures;
@@ -458,11 +752,11 @@ int main(int argc, char **argv)
     memset(&o, 0, sizeof o);
     o.faces[0] = 10000;
     o.nfaces = 1;
-    o.psb_dir = "../shared/data/meshes";
     o.psb = o.run_shapes = 1;
-    o.max_ri = o.max_ri_mean = INFINITY;
+    o.max_ri = o.max_ri_mean = o.max_category_ri = INFINITY;
     o.psb_lo = o.shapes_lo = -INFINITY;
     o.psb_hi = o.shapes_hi = INFINITY;
+    MDC_DECOMP_PARAMS_INIT(&o.params);
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         int ok = 1, takes = 1;
@@ -481,11 +775,18 @@ int main(int argc, char **argv)
         } else if (strcmp(a, "--shapes") == 0 && v) {
             o.shapes = v;
         } else if (strcmp(a, "--psb-dir") == 0 && v) {
-            o.psb_dir = v;
+            ok = o.npsb_dirs < MAX_PSB_DIRS;
+            if (ok) o.psb_dirs[o.npsb_dirs++] = v;
+        } else if (strcmp(a, "--param") == 0 && v) {
+            ok = params_apply(&o.params, v);
+        } else if (strcmp(a, "--cv") == 0 && v) {
+            o.cv = v;
         } else if (strcmp(a, "--max-ri") == 0 && v) {
             ok = parse_double(v, &o.max_ri);
         } else if (strcmp(a, "--max-ri-mean") == 0 && v) {
             ok = parse_double(v, &o.max_ri_mean);
+        } else if (strcmp(a, "--max-category-ri") == 0 && v) {
+            ok = parse_double(v, &o.max_category_ri);
         } else if (strcmp(a, "--psb-ri-mean") == 0 && v) {
             ok = parse_range(v, &o.psb_lo, &o.psb_hi);
         } else if (strcmp(a, "--shapes-ri-mean") == 0 && v) {
@@ -513,6 +814,7 @@ int main(int argc, char **argv)
         }
         i += takes;
     }
+    if (o.npsb_dirs == 0) o.psb_dirs[o.npsb_dirs++] = "../shared/data/meshes";
     if (list) {
         for (size_t k = 0; k < DECOMPOSER_COUNT; ++k)
             printf("decomposer %s: %s\n", decomposers[k].name, decomposers[k].about);
@@ -521,6 +823,13 @@ int main(int argc, char **argv)
             info.struct_size = sizeof info;
             if (mdc_shape_get_info(i, &info) == MDC_OK)
                 printf("shape %s: %u parts\n", info.name, (unsigned)info.parts);
+        }
+        return 0;
+    }
+    if (o.cv) { /* the library's decomposer only */
+        if (!run_cv(&decomposers[DECOMPOSER_COUNT - 1], &o, err, sizeof err)) {
+            fprintf(stderr, "quality: %s\n", err);
+            return 1;
         }
         return 0;
     }
@@ -534,12 +843,12 @@ int main(int argc, char **argv)
         if (!o.use[k]) continue;
         memset(&r, 0, sizeof r);
         if ((o.run_shapes && !run_shapes(&decomposers[k], &o, &r, &expected_rows, err, sizeof err)) ||
-            (o.psb && !run_psb(&decomposers[k], &o, &r, err, sizeof err))) {
+            (o.psb && !run_psb(&decomposers[k], &o, NULL, &r, err, sizeof err))) {
             fprintf(stderr, "quality: %s\n", err);
             free(r.v);
             return 1;
         }
-        got_rows = means_of(&r, "shape").n;
+        got_rows = means_of(&r, "shape", NULL).n;
         if (got_rows != expected_rows || (o.run_shapes && got_rows == 0)) {
             fprintf(stderr, "FAIL %s: %zu shape rows, expected %zu\n", decomposers[k].name,
                     got_rows, expected_rows);
@@ -547,8 +856,8 @@ int main(int argc, char **argv)
         }
         if (o.json) print_json(&decomposers[k], &r, first);
         else print_table(&decomposers[k], &r);
-        if (!o.json && o.psb && means_of(&r, "psb").n == 0)
-            printf("(no PSB model in %s: skipped)\n", o.psb_dir);
+        if (!o.json && o.psb && means_of(&r, "psb", NULL).n == 0)
+            printf("(no PSB model in the PSB folders: skipped)\n");
         first = 0;
         failures += check(&decomposers[k], &o, &r);
         free(r.v);
