@@ -75,6 +75,7 @@ set(MDC_SOURCES
   src/branches.c
   src/sweep.c
   src/components.c
+  src/crease.c
   src/split.c
   src/decompose.c
   src/render.c

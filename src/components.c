@@ -8,6 +8,7 @@
 #include "sweep.h"
 
 #include "heap.h"
+#include "crease.h"
 #include "split.h"
 
 #include <float.h>
@@ -142,13 +143,60 @@ done:
     return ok;
 }
 
+/* (Re)builds the per-component lists and areas of cs from d->tri_comp,
+ * whose ids are below cs->nc. */
+static int cs_build(cstate *cs, mdc_decomp *d)
+{
+    const mdc__alloc *al = cs->al;
+    const mdc_mesh *m = cs->m;
+    const size_t nf = m->nf;
+    cs->parent = (uint32_t *)mdc__malloc_array(al, cs->nc ? cs->nc : 1, sizeof(uint32_t));
+    cs->head = (uint32_t *)mdc__malloc_array(al, cs->nc ? cs->nc : 1, sizeof(uint32_t));
+    cs->tail = (uint32_t *)mdc__malloc_array(al, cs->nc ? cs->nc : 1, sizeof(uint32_t));
+    cs->next = (uint32_t *)mdc__malloc_array(al, nf ? nf : 1, sizeof(uint32_t));
+    cs->area = (double *)mdc__calloc_array(al, cs->nc ? cs->nc : 1, sizeof(double));
+    cs->part = (uint32_t *)mdc__malloc_array(al, cs->nc ? cs->nc : 1, sizeof(uint32_t));
+    cs->part_area = (double *)mdc__calloc_array(al, m->nparts ? m->nparts : 1, sizeof(double));
+    if (!cs->parent || !cs->head || !cs->tail || !cs->next || !cs->area || !cs->part || !cs->part_area)
+        return 0;
+    for (size_t c = 0; c < cs->nc; ++c) {
+        cs->parent[c] = (uint32_t)c;
+        cs->head[c] = cs->tail[c] = NONE;
+        cs->part[c] = 0;
+    }
+    for (size_t t = nf; t-- > 0;) {
+        uint32_t c = d->tri_comp[t];
+        double a = tri_area(d->q, m->tri + 3 * t);
+        cs->next[t] = cs->head[c];
+        cs->head[c] = (uint32_t)t;
+        if (cs->tail[c] == NONE) cs->tail[c] = (uint32_t)t;
+        cs->area[c] += a;
+        cs->part_area[m->face_part[t]] += a;
+        cs->part[c] = m->face_part[t];
+    }
+    return 1;
+}
+
+static void cs_release(cstate *cs)
+{
+    mdc__free(cs->al, cs->parent);
+    mdc__free(cs->al, cs->head);
+    mdc__free(cs->al, cs->tail);
+    mdc__free(cs->al, cs->next);
+    mdc__free(cs->al, cs->area);
+    mdc__free(cs->al, cs->part_area);
+    mdc__free(cs->al, cs->part);
+    cs->parent = cs->head = cs->tail = cs->next = cs->part = NULL;
+    cs->area = cs->part_area = NULL;
+}
+
 mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_diag *diag)
 {
     const mdc__alloc *al = &d->alloc;
     const mdc_mesh *m = d->mesh;
     const size_t nf = m->nf, ninput = m->input_nf;
     cstate cs;
-    uint32_t *stack = NULL, *newid = NULL, *fill = NULL, *made = NULL;
+    uint32_t *stack = NULL, *newid = NULL, *fill = NULL, *made = NULL, *origin = NULL;
     uint8_t *edone = NULL;
     double *wsum = NULL;
     size_t nsweep = d->ncomp, nleft = 0, nfinal = 0, extra = 0;
@@ -204,34 +252,51 @@ mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_
             d->comp[c].branch = NONE;
         }
     }
-    cs.parent = (uint32_t *)mdc__malloc_array(al, cs.nc ? cs.nc : 1, sizeof(uint32_t));
-    cs.head = (uint32_t *)mdc__malloc_array(al, cs.nc ? cs.nc : 1, sizeof(uint32_t));
-    cs.tail = (uint32_t *)mdc__malloc_array(al, cs.nc ? cs.nc : 1, sizeof(uint32_t));
-    cs.next = (uint32_t *)mdc__malloc_array(al, nf ? nf : 1, sizeof(uint32_t));
-    cs.area = (double *)mdc__calloc_array(al, cs.nc ? cs.nc : 1, sizeof(double));
-    cs.part = (uint32_t *)mdc__malloc_array(al, cs.nc ? cs.nc : 1, sizeof(uint32_t));
-    cs.part_area = (double *)mdc__calloc_array(al, m->nparts ? m->nparts : 1, sizeof(double));
-    if (!cs.parent || !cs.head || !cs.tail || !cs.next || !cs.area || !cs.part || !cs.part_area) goto done;
-    for (size_t c = 0; c < cs.nc; ++c) {
-        cs.parent[c] = (uint32_t)c;
-        cs.head[c] = cs.tail[c] = NONE;
-        cs.part[c] = 0;
-    }
-    for (size_t t = nf; t-- > 0;) {
-        uint32_t c = d->tri_comp[t];
-        cs.next[t] = cs.head[c];
-        cs.head[c] = (uint32_t)t;
-        if (cs.tail[c] == NONE) cs.tail[c] = (uint32_t)t;
-        double a = tri_area(d->q, m->tri + 3 * t);
-        cs.area[c] += a;
-        cs.part_area[m->face_part[t]] += a;
-        cs.part[c] = m->face_part[t];
-    }
+    if (!cs_build(&cs, d)) goto done;
     if (mdc__report(prog, MDC_STAGE_COMPONENTS, 0.3)) {
         st = MDC_ERROR_CANCELLED;
         goto done;
     }
     if (!merge_small(&cs, d, d->params.min_component_area)) goto done;
+    if (!d->params.paper_only && d->params.crease_angle > 0.0) {
+        /* added stage: crease regions split the components (crease.c),
+         * then the small ones merge again */
+        mdc__crease_params cp;
+        size_t nc = cs.nc;
+        mdc_component_info *c2;
+        cp.angle = d->params.crease_angle * (3.14159265358979323846 / 180.0);
+        cp.bridge = d->params.crease_bridge;
+        cp.strength = d->params.crease_strength * (3.14159265358979323846 / 180.0);
+        cp.band = d->params.crease_band;
+        for (size_t t = 0; t < nf; ++t) d->tri_comp[t] = mdc__uf_find(cs.parent, d->tri_comp[t]);
+        if (cp.band > 0.0) {
+            origin = (uint32_t *)mdc__malloc_array(al, nf ? nf : 1, sizeof(uint32_t));
+            if (!origin) goto done;
+            if (nf) memcpy(origin, d->tri_comp, nf * sizeof(uint32_t));
+        }
+        st = mdc__crease_regions(al, m, d->q, &cp, d->tri_comp, &nc, diag);
+        if (st != MDC_OK) goto done;
+        st = MDC_ERROR_OUT_OF_MEMORY;
+        c2 = (mdc_component_info *)mdc__realloc_array(al, d->comp, nc ? nc : 1, sizeof(mdc_component_info));
+        if (!c2) goto done;
+        d->comp = c2;
+        for (size_t c = cs.nc; c < nc; ++c) {
+            memset(&d->comp[c], 0, sizeof d->comp[c]);
+            d->comp[c].branch = NONE;
+        }
+        cs_release(&cs);
+        cs.nc = nc;
+        if (!cs_build(&cs, d)) goto done;
+        if (!merge_small(&cs, d, d->params.min_component_area)) goto done;
+        if (origin) {
+            for (size_t t = 0; t < nf; ++t) d->tri_comp[t] = mdc__uf_find(cs.parent, d->tri_comp[t]);
+            st = mdc__crease_bands(al, m, d->q, origin, d->tri_comp, nc, cp.band, diag);
+            if (st != MDC_OK) goto done;
+            st = MDC_ERROR_OUT_OF_MEMORY;
+            cs_release(&cs);
+            if (!cs_build(&cs, d)) goto done;
+        }
+    }
     if (mdc__report(prog, MDC_STAGE_COMPONENTS, 0.6)) {
         st = MDC_ERROR_CANCELLED;
         goto done;
@@ -345,16 +410,11 @@ done:
     mdc__free(al, edone);
     mdc__free(al, newid);
     mdc__free(al, made);
+    mdc__free(al, origin);
     mdc__free(al, fill);
     mdc__free(al, wsum);
     mdc__free(al, comp);
-    mdc__free(al, cs.parent);
-    mdc__free(al, cs.head);
-    mdc__free(al, cs.tail);
-    mdc__free(al, cs.next);
-    mdc__free(al, cs.area);
-    mdc__free(al, cs.part_area);
-    mdc__free(al, cs.part);
+    cs_release(&cs);
     if (st == MDC_ERROR_CANCELLED) return mdc__fail_simple(diag, st, "cancelled by the progress callback");
     if (st == MDC_ERROR_OUT_OF_MEMORY) return mdc__fail_simple(diag, st, "out of memory building the components");
     if (st != MDC_OK) return st; /* the split said why */

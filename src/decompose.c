@@ -32,6 +32,11 @@ void mdc_decomp_params_init(mdc_decomp_params *p, size_t struct_size)
     d.noise_threshold = 0.02;
     d.split_cut_triangles = 0;
     d.min_component_area = 0.01;
+    d.paper_only = 0;
+    d.crease_angle = 6.0;
+    d.crease_bridge = 1.0;
+    d.crease_strength = 0.0;
+    d.crease_band = 1.0;
     if (struct_size > sizeof d) struct_size = sizeof d;
     if (struct_size < sizeof(size_t)) return;
     memcpy(p, &d, struct_size);
@@ -68,6 +73,18 @@ static mdc_status check_params(const mdc_decomp_params *p, mdc_diag *diag)
     if (!(p->min_component_area >= 0.0 && p->min_component_area < 1.0))
         return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT, "min_component_area %g is outside [0, 1)",
                                 p->min_component_area);
+    if (!(p->crease_angle >= 0.0 && p->crease_angle <= 180.0))
+        return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT, "crease_angle %g is outside [0, 180]",
+                                p->crease_angle);
+    if (!(p->crease_bridge >= 0.0 && p->crease_bridge <= 100.0))
+        return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT, "crease_bridge %g is outside [0, 100]",
+                                p->crease_bridge);
+    if (!(p->crease_strength >= 0.0 && p->crease_strength <= 180.0))
+        return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT, "crease_strength %g is outside [0, 180]",
+                                p->crease_strength);
+    if (!(p->crease_band >= 0.0 && p->crease_band <= 100.0))
+        return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT, "crease_band %g is outside [0, 100]",
+                                p->crease_band);
     return MDC_OK;
 }
 

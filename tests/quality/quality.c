@@ -100,7 +100,9 @@ static const param_field param_fields[] = {
     PF(fixed_step, 0),         PF(smoothing_width, 1),   PF(max_turn_degrees, 0),
     PF(critical_jump, 0),      PF(noise_threshold, 0),   PF(min_component_area, 0),
     PF(split_cut_triangles, 2), PF(advance, 3),          PF(measure, 3),
-    PF(smoothing, 3),
+    PF(smoothing, 3),          PF(paper_only, 2),        PF(crease_angle, 0),
+    PF(crease_bridge, 0),      PF(crease_strength, 0),
+    PF(crease_band, 0),
 };
 #undef PF
 #define PARAM_FIELD_COUNT (sizeof param_fields / sizeof param_fields[0])
