@@ -109,6 +109,11 @@ enum {
     OPT_NOISE,
     OPT_SPLIT,
     OPT_MIN_AREA,
+    OPT_PAPER_ONLY,
+    OPT_CREASE_ANGLE,
+    OPT_CREASE_BRIDGE,
+    OPT_CREASE_STRENGTH,
+    OPT_CREASE_BAND,
     OPT_NO_CLEANUP,
     OPT_WELD,
     OPT_FORMAT,
@@ -164,6 +169,15 @@ static const option_row option_table[] = {
      "split the triangles the cutting plane crosses (else they join the new component); -o then writes the "
      "split mesh, whose component boundaries lie on the cutting planes (--seg stays per input face)"},
     {"--min-component-area", "X", OPT_MIN_AREA, "merge components below this fraction of their part's area"},
+    {"--paper-only", NULL, OPT_PAPER_ONLY, "the paper's method alone: every added stage off"},
+    {"--crease-angle", "DEG", OPT_CREASE_ANGLE,
+     "crease regions: concave edges folding more than this bound parts (0: off)"},
+    {"--crease-bridge", "X", OPT_CREASE_BRIDGE,
+     "an open crease end joins a crease within X times its curve's length"},
+    {"--crease-strength", "DEG", OPT_CREASE_STRENGTH,
+     "crease regions whose common border folds less than this on average join again"},
+    {"--crease-band", "X", OPT_CREASE_BAND,
+     "a crease region lower than X of its radii, beside another cut, joins its neighbour"},
     {NULL, NULL, OPT_HEADING, "Reading the mesh:"},
     {"--format", "F", OPT_FORMAT,
      "obj, off, ply, stl or auto (by extension, else by content); also ply-ascii, ply-binary-le, "
@@ -206,6 +220,11 @@ static const char *default_text(int id, const mdc_decomp_params *d, const mdc_me
     case OPT_NOISE: snprintf(buf, size, "%g", d->noise_threshold); return buf;
     case OPT_SPLIT: return d->split_cut_triangles ? "on" : "off";
     case OPT_MIN_AREA: snprintf(buf, size, "%g", d->min_component_area); return buf;
+    case OPT_PAPER_ONLY: return d->paper_only ? "on" : "off";
+    case OPT_CREASE_ANGLE: snprintf(buf, size, "%g", d->crease_angle); return buf;
+    case OPT_CREASE_BRIDGE: snprintf(buf, size, "%g", d->crease_bridge); return buf;
+    case OPT_CREASE_STRENGTH: snprintf(buf, size, "%g", d->crease_strength); return buf;
+    case OPT_CREASE_BAND: snprintf(buf, size, "%g", d->crease_band); return buf;
     case OPT_NO_CLEANUP: return m->cleanup ? "cleanup on" : "cleanup off";
     case OPT_WELD: snprintf(buf, size, "%g", m->weld_tolerance); return buf;
     case OPT_FORMAT: return "auto";
@@ -354,6 +373,7 @@ static int apply_option(options *o, const option_row *row, const char *v)
     case OPT_RENDER: o->out_render = v; return 0;
     case OPT_OVERLAY: o->skeleton_overlay = 1; return 0;
     case OPT_SPLIT: o->decomp.split_cut_triangles = 1; return 0;
+    case OPT_PAPER_ONLY: o->decomp.paper_only = 1; return 0;
     case OPT_NO_CLEANUP: o->mesh.cleanup = 0; return 0;
     case OPT_QUIET: o->quiet = 1; return 0;
     case OPT_VERSION:
@@ -417,6 +437,10 @@ static int apply_option(options *o, const option_row *row, const char *v)
     case OPT_CRITICAL_JUMP:
     case OPT_NOISE:
     case OPT_MIN_AREA:
+    case OPT_CREASE_ANGLE:
+    case OPT_CREASE_BRIDGE:
+    case OPT_CREASE_STRENGTH:
+    case OPT_CREASE_BAND:
     case OPT_WELD:
         /* ranges are the library's to check: mdc_decompose names the field */
         if (parse_number(v, &x)) break;
@@ -425,6 +449,10 @@ static int apply_option(options *o, const option_row *row, const char *v)
         else if (row->id == OPT_CRITICAL_JUMP) o->decomp.critical_jump = x;
         else if (row->id == OPT_NOISE) o->decomp.noise_threshold = x;
         else if (row->id == OPT_MIN_AREA) o->decomp.min_component_area = x;
+        else if (row->id == OPT_CREASE_ANGLE) o->decomp.crease_angle = x;
+        else if (row->id == OPT_CREASE_BRIDGE) o->decomp.crease_bridge = x;
+        else if (row->id == OPT_CREASE_STRENGTH) o->decomp.crease_strength = x;
+        else if (row->id == OPT_CREASE_BAND) o->decomp.crease_band = x;
         else o->mesh.weld_tolerance = x;
         return 0;
     default: return 0;
@@ -997,6 +1025,14 @@ static void json_params(FILE *f, const options *o)
     json_num(f, p->noise_threshold);
     fprintf(f, ", \"split_cut_triangles\": %s, \"min_component_area\": ", p->split_cut_triangles ? "true" : "false");
     json_num(f, p->min_component_area);
+    fprintf(f, ",\n    \"paper_only\": %s, \"crease_angle\": ", p->paper_only ? "true" : "false");
+    json_num(f, p->crease_angle);
+    fputs(", \"crease_bridge\": ", f);
+    json_num(f, p->crease_bridge);
+    fputs(", \"crease_strength\": ", f);
+    json_num(f, p->crease_strength);
+    fputs(", \"crease_band\": ", f);
+    json_num(f, p->crease_band);
     fputs("},\n", f);
     fprintf(f, "  \"mesh_params\": {\"format\": \"%s\", \"cleanup\": %s, \"weld_tolerance\": ",
             mdc_format_name(o->format), o->mesh.cleanup ? "true" : "false");

@@ -268,6 +268,7 @@ mdc_status mdc__components_finish(mdc_decomp *d, const mdc__progress *prog, mdc_
         cp.bridge = d->params.crease_bridge;
         cp.strength = d->params.crease_strength * (3.14159265358979323846 / 180.0);
         cp.band = d->params.crease_band;
+        cp.min_area = d->params.min_component_area;
         for (size_t t = 0; t < nf; ++t) d->tri_comp[t] = mdc__uf_find(cs.parent, d->tri_comp[t]);
         if (cp.band > 0.0) {
             origin = (uint32_t *)mdc__malloc_array(al, nf ? nf : 1, sizeof(uint32_t));

@@ -34,10 +34,15 @@
 #include <string.h>
 
 #define NONE UINT32_MAX
+/* The density folds are measured at (fold_angle), and the most a fine
+ * mesh's angles are scaled up by (noise on a scan a hundred times finer
+ * must not become creases everywhere). */
+#define REF_TRIANGLES 16384.0
+#define MAX_SCALE 8.0
 #ifndef MAX_VISIT
 #define MAX_VISIT 4096
 #ifndef RCAP
-#define RCAP 0.05
+#define RCAP 4.0
 #endif
 #endif
 
@@ -66,11 +71,17 @@ static uint32_t far_vertex(const uint32_t *tv, uint32_t a, uint32_t b)
     return tv[0];
 }
 
-/* The inward fold of edge e in radians: the angle between its two
- * triangles' normals where they fold inwards, 0 where they fold outwards,
- * and 0 for an edge without exactly two triangles of one component. */
+/* The inward fold of edge e in radians, as a mesh of REF_TRIANGLES
+ * triangles over the same surface would show it: the angle between its two
+ * triangles' normals where they fold inwards (0 where they fold outwards,
+ * or for an edge without exactly two triangles of one component), times
+ * the reference spacing over the distance between the two triangles'
+ * centroids. Across a smooth bend the angle grows with the spacing, so a
+ * coarse and a fine mesh of one shape give the same folds; a sharp crease
+ * stays a crease at any density. href holds each part's reference
+ * spacing. */
 static double fold_angle(const mdc_mesh *m, const double *q, const double *normal, const uint32_t *tri_comp,
-                         uint32_t e)
+                         const double *href, uint32_t e)
 {
     uint32_t f, g, a, b, cg;
     const double *pa;
@@ -90,7 +101,19 @@ static double fold_angle(const mdc_mesh *m, const double *q, const double *norma
     d = normal[3 * (size_t)f] * (q[3 * (size_t)cg] - pa[0]) + normal[3 * (size_t)f + 1] * (q[3 * (size_t)cg + 1] - pa[1]) +
         normal[3 * (size_t)f + 2] * (q[3 * (size_t)cg + 2] - pa[2]);
     /* the far vertex of g above f's plane: a fold inwards */
-    return d > 0.0 ? acos(dot < -1.0 ? -1.0 : dot) : 0.0;
+    if (!(d > 0.0)) return 0.0;
+    {
+        const uint32_t *tf = m->tri + 3 * (size_t)f, *tg = m->tri + 3 * (size_t)g;
+        double h2 = 0.0, scale;
+        for (int k = 0; k < 3; ++k) {
+            double x = (q[3 * (size_t)tf[0] + k] + q[3 * (size_t)tf[1] + k] + q[3 * (size_t)tf[2] + k] -
+                        q[3 * (size_t)tg[0] + k] - q[3 * (size_t)tg[1] + k] - q[3 * (size_t)tg[2] + k]) / 3.0;
+            h2 += x * x;
+        }
+        scale = h2 > 0.0 ? href[m->face_part[f]] / sqrt(h2) : MAX_SCALE;
+        if (scale > MAX_SCALE) scale = MAX_SCALE;
+        return acos(dot < -1.0 ? -1.0 : dot) * scale;
+    }
 }
 
 /* Vertex v's neighbours through the edges of its triangles. Calls
@@ -102,31 +125,33 @@ typedef struct bridge_state {
     uint8_t *crease;
     uint32_t *cdeg;      /* crease edges at each vertex */
     uint32_t *curve;     /* union-find over vertices through crease edges */
-    double *curve_len;   /* per curve root */
-    double *dist;        /* Dijkstra distance, valid where stamp == run */
+    const double *unit;  /* per part: the unit of distances (qdist) */
+    const uint32_t *vpart; /* per vertex: its part */
+    uint32_t *curve_len; /* per curve root */
+    uint32_t *dist;      /* Dijkstra distance, valid where stamp == run */
     uint32_t *pred;      /* edge the path came through */
     uint32_t *stamp;
-    double *cd;          /* distance along the own curve, valid where cstamp == run */
+    uint32_t *cd;        /* distance along the own curve, valid where cstamp == run */
     uint32_t *cstamp;
     uint32_t *queue;
     mdc__heap heap;
     uint32_t run;
 } bridge_state;
 
-static double vdist(const double *q, uint32_t a, uint32_t b)
+/* Distances of the bridging search are whole numbers of a unit, a 64th of
+ * the part's reference spacing, summed exactly: a regular mesh has many
+ * paths of equal length, and the rounding noise of a scaled or moved copy
+ * must not choose among them (ties go by vertex id, in the order the heap
+ * pops them). */
+static uint32_t qdist(const double *q, const double *unit, const uint32_t *vpart, uint32_t a, uint32_t b)
 {
     double dx = q[3 * (size_t)a] - q[3 * (size_t)b], dy = q[3 * (size_t)a + 1] - q[3 * (size_t)b + 1],
            dz = q[3 * (size_t)a + 2] - q[3 * (size_t)b + 2];
-    return sqrt(dx * dx + dy * dy + dz * dz);
+    double x = sqrt(dx * dx + dy * dy + dz * dz) / unit[vpart[a]];
+    return x < 1e6 ? (uint32_t)(x + 0.5) : 1000000u;
 }
 
-static uint64_t dist_key(double x, uint32_t v)
-{
-    float f = (float)x;
-    uint32_t bits;
-    memcpy(&bits, &f, sizeof bits);
-    return mdc__heap_key(bits, v);
-}
+static uint64_t dist_key(uint32_t x, uint32_t v) { return mdc__heap_key(x, v); }
 
 /* Whether vertex v touches a triangle of another component than c. */
 static int on_border(const bridge_state *b, uint32_t v, uint32_t c)
@@ -138,25 +163,24 @@ static int on_border(const bridge_state *b, uint32_t v, uint32_t c)
 }
 
 /* Distances along the crease curve from endpoint v, up to `limit`. */
-static void curve_distances(bridge_state *b, uint32_t v, double limit)
+static void curve_distances(bridge_state *b, uint32_t v, uint32_t limit)
 {
     const mdc_mesh *m = b->m;
     size_t qh = 0, qt = 0;
     b->cstamp[v] = b->run;
-    b->cd[v] = 0.0;
+    b->cd[v] = 0;
     b->queue[qt++] = v;
     while (qh < qt) {
         uint32_t x = b->queue[qh++];
         for (uint32_t i = m->vert_face_off[x]; i < m->vert_face_off[x + 1]; ++i) {
             uint32_t f = m->vert_face[i];
             for (int k = 0; k < 3; ++k) {
-                uint32_t e = m->face_edge[3 * (size_t)f + k], y;
-                double nd;
+                uint32_t e = m->face_edge[3 * (size_t)f + k], y, nd;
                 if (!b->crease[e]) continue;
                 y = m->edge_v[2 * (size_t)e] == x ? m->edge_v[2 * (size_t)e + 1]
                     : m->edge_v[2 * (size_t)e + 1] == x ? m->edge_v[2 * (size_t)e] : NONE;
                 if (y == NONE) continue;
-                nd = b->cd[x] + vdist(b->q, x, y);
+                nd = b->cd[x] + qdist(b->q, b->unit, b->vpart, x, y);
                 if (nd > limit) continue;
                 if (b->cstamp[y] == b->run && b->cd[y] <= nd) continue;
                 if (b->cstamp[y] != b->run && qt < m->nv) b->queue[qt++] = y;
@@ -169,20 +193,20 @@ static void curve_distances(bridge_state *b, uint32_t v, double limit)
 
 /* Bridges the open end v of a crease curve of component c; marks the path's
  * edges as crease edges. max_visit bounds the search. */
-static void bridge_end(bridge_state *b, uint32_t v, uint32_t c, double radius, size_t max_visit)
+static void bridge_end(bridge_state *b, uint32_t v, uint32_t c, uint32_t radius, size_t max_visit)
 {
     const mdc_mesh *m = b->m;
     uint32_t own = mdc__uf_find(b->curve, v), target = NONE;
     size_t visited = 0;
     ++b->run;
-    curve_distances(b, v, 3.0 * radius);
+    curve_distances(b, v, 3 * radius);
     b->stamp[v] = b->run;
-    b->dist[v] = 0.0;
+    b->dist[v] = 0;
     b->pred[v] = NONE;
-    mdc__heap_push(&b->heap, dist_key(0.0, v));
+    mdc__heap_push(&b->heap, dist_key(0, v));
     while (b->heap.size > 0) {
         uint32_t x = mdc__heap_pop(&b->heap, NULL);
-        double dx = b->dist[x];
+        uint32_t dx = b->dist[x];
         if (x != v) {
             int is_target = 0;
             if (on_border(b, x, c)) is_target = 1;
@@ -190,7 +214,7 @@ static void bridge_end(bridge_state *b, uint32_t v, uint32_t c, double radius, s
                 if (mdc__uf_find(b->curve, x) != own) is_target = 1;
                 /* its own curve, coming back: only when the way round is
                  * much longer than the way across */
-                else if (b->cstamp[x] != b->run || b->cd[x] > 3.0 * dx) is_target = 1;
+                else if (b->cstamp[x] != b->run || b->cd[x] > 3 * dx) is_target = 1;
             }
             if (is_target) {
                 target = x;
@@ -202,12 +226,11 @@ static void bridge_end(bridge_state *b, uint32_t v, uint32_t c, double radius, s
             uint32_t f = m->vert_face[i];
             if (b->tri_comp[f] != c) continue;
             for (int k = 0; k < 3; ++k) {
-                uint32_t e = m->face_edge[3 * (size_t)f + k], y;
-                double nd;
+                uint32_t e = m->face_edge[3 * (size_t)f + k], y, nd;
                 y = m->edge_v[2 * (size_t)e] == x ? m->edge_v[2 * (size_t)e + 1]
                     : m->edge_v[2 * (size_t)e + 1] == x ? m->edge_v[2 * (size_t)e] : NONE;
                 if (y == NONE) continue;
-                nd = dx + vdist(b->q, x, y);
+                nd = dx + qdist(b->q, b->unit, b->vpart, x, y);
                 if (nd > radius) continue;
                 if (b->stamp[y] == b->run) {
                     if (b->dist[y] <= nd) continue;
@@ -235,7 +258,7 @@ static void bridge_end(bridge_state *b, uint32_t v, uint32_t c, double radius, s
 
 /* Bridges every open end of the crease curves (see the top of the file). */
 static int bridge_all(const mdc__alloc *al, const mdc_mesh *m, const double *q, const uint32_t *tri_comp,
-                      uint8_t *crease, double ratio)
+                      const double *unit, const uint32_t *vpart, uint8_t *crease, double ratio)
 {
     const size_t nv = m->nv;
     bridge_state b;
@@ -247,13 +270,15 @@ static int bridge_all(const mdc__alloc *al, const mdc_mesh *m, const double *q, 
     b.q = q;
     b.tri_comp = tri_comp;
     b.crease = crease;
+    b.unit = unit;
+    b.vpart = vpart;
     b.cdeg = (uint32_t *)mdc__calloc_array(al, nv, sizeof(uint32_t));
     b.curve = (uint32_t *)mdc__malloc_array(al, nv, sizeof(uint32_t));
-    b.curve_len = (double *)mdc__calloc_array(al, nv, sizeof(double));
-    b.dist = (double *)mdc__malloc_array(al, nv, sizeof(double));
+    b.curve_len = (uint32_t *)mdc__calloc_array(al, nv, sizeof(uint32_t));
+    b.dist = (uint32_t *)mdc__malloc_array(al, nv, sizeof(uint32_t));
     b.pred = (uint32_t *)mdc__malloc_array(al, nv, sizeof(uint32_t));
     b.stamp = (uint32_t *)mdc__calloc_array(al, nv, sizeof(uint32_t));
-    b.cd = (double *)mdc__malloc_array(al, nv, sizeof(double));
+    b.cd = (uint32_t *)mdc__malloc_array(al, nv, sizeof(uint32_t));
     b.cstamp = (uint32_t *)mdc__calloc_array(al, nv, sizeof(uint32_t));
     b.queue = (uint32_t *)mdc__malloc_array(al, nv, sizeof(uint32_t));
     ends = (uint32_t *)mdc__malloc_array(al, nv, sizeof(uint32_t));
@@ -279,7 +304,7 @@ static int bridge_all(const mdc__alloc *al, const mdc_mesh *m, const double *q, 
             b.curve[rc] = ra;
             b.curve_len[ra] += b.curve_len[rc];
         }
-        b.curve_len[ra] += vdist(q, a, c);
+        b.curve_len[ra] += qdist(q, unit, vpart, a, c);
     }
     for (size_t v = 0; v < nv; ++v)
         if (b.cdeg[v] == 1) ends[nends++] = (uint32_t)v;
@@ -287,14 +312,16 @@ static int bridge_all(const mdc__alloc *al, const mdc_mesh *m, const double *q, 
      * not make later ends look closed */
     for (size_t i = 0; i < nends; ++i) {
         uint32_t v = ends[i], c = NONE;
-        double len = b.curve_len[mdc__uf_find(b.curve, v)];
+        double radius = ratio * (double)b.curve_len[mdc__uf_find(b.curve, v)];
+        double cap = RCAP * 64.0; /* in units: RCAP reference spacings */
         for (uint32_t j = m->vert_face_off[v]; j < m->vert_face_off[v + 1]; ++j) {
             uint32_t f = m->vert_face[j];
             for (int k = 0; k < 3; ++k)
                 if (crease[m->face_edge[3 * (size_t)f + k]]) c = tri_comp[f];
         }
         if (c == NONE) continue;
-        bridge_end(&b, v, c, ratio * len < RCAP ? ratio * len : RCAP, MAX_VISIT);
+        if (cap < radius) radius = cap;
+        bridge_end(&b, v, c, radius < 1e6 ? (uint32_t)radius : 1000000u, MAX_VISIT);
     }
     ok = 1;
 done:
@@ -423,13 +450,13 @@ mdc_status mdc__crease_bands(const mdc__alloc *al, const mdc_mesh *m, const doub
     uint32_t *parent = NULL, *best = NULL;
     double *area = NULL, *own = NULL, *other = NULL, *bestlen = NULL;
     mdc_status st = MDC_ERROR_OUT_OF_MEMORY;
+    if (nf == 0 || nreg == 0) return MDC_OK;
     parent = (uint32_t *)mdc__malloc_array(al, nreg, sizeof(uint32_t));
     best = (uint32_t *)mdc__malloc_array(al, nreg, sizeof(uint32_t));
     area = (double *)mdc__calloc_array(al, nreg, sizeof(double));
     own = (double *)mdc__calloc_array(al, nreg, sizeof(double));
     other = (double *)mdc__calloc_array(al, nreg, sizeof(double));
     bestlen = (double *)mdc__calloc_array(al, nreg, sizeof(double));
-    if (nf == 0 || nreg == 0) return MDC_OK;
     if (!parent || !best || !area || !own || !other || !bestlen) goto done;
     for (size_t t = 0; t < nf; ++t) {
         const uint32_t *tv = m->tri + 3 * t;
@@ -506,6 +533,197 @@ done:
     return st;
 }
 
+/* Whether triangle tv runs from a to b along one of its sides. */
+static int runs(const uint32_t *tv, uint32_t a, uint32_t b)
+{
+    return (tv[0] == a && tv[1] == b) || (tv[1] == a && tv[2] == b) || (tv[2] == a && tv[0] == b);
+}
+
+/* Turns the normals outwards, whatever the winding of the input: the
+ * triangles joined through manifold edges are wound alike (breadth first,
+ * in triangle order), and each such patch is turned so that the volume it
+ * encloses is positive. A concave fold is then one that folds inwards,
+ * as a person sees it, even where the file winds faces the other way. */
+static int orient_normals(const mdc__alloc *al, const mdc_mesh *m, const double *q, double *normal)
+{
+    const size_t nf = m->nf;
+    int8_t *flip = (int8_t *)mdc__calloc_array(al, nf, 1); /* 0 unseen, 1 kept, -1 turned */
+    uint32_t *queue = (uint32_t *)mdc__malloc_array(al, nf, sizeof(uint32_t));
+    if (!flip || !queue) {
+        mdc__free(al, flip);
+        mdc__free(al, queue);
+        return 0;
+    }
+    for (size_t s0 = 0; s0 < nf; ++s0) {
+        size_t qh = 0, qt = 0;
+        double vol = 0.0;
+        if (flip[s0]) continue;
+        flip[s0] = 1;
+        queue[qt++] = (uint32_t)s0;
+        while (qh < qt) {
+            uint32_t f = queue[qh++];
+            const uint32_t *tf = m->tri + 3 * (size_t)f;
+            const double *a = q + 3 * (size_t)tf[0], *b = q + 3 * (size_t)tf[1], *c = q + 3 * (size_t)tf[2];
+            vol += flip[f] * (a[0] * (b[1] * c[2] - b[2] * c[1]) + a[1] * (b[2] * c[0] - b[0] * c[2]) +
+                              a[2] * (b[0] * c[1] - b[1] * c[0]));
+            for (int k = 0; k < 3; ++k) {
+                uint32_t e = m->face_edge[3 * (size_t)f + k], g, ea, eb;
+                if (m->edge_face_off[e + 1] - m->edge_face_off[e] != 2) continue;
+                g = m->edge_face[m->edge_face_off[e]];
+                if (g == f) g = m->edge_face[m->edge_face_off[e] + 1];
+                if (flip[g]) continue;
+                ea = m->edge_v[2 * (size_t)e];
+                eb = m->edge_v[2 * (size_t)e + 1];
+                /* wound alike, the two run along their edge in opposite directions */
+                flip[g] = (int8_t)(runs(tf, ea, eb) == runs(m->tri + 3 * (size_t)g, ea, eb) ? -flip[f] : flip[f]);
+                queue[qt++] = g;
+            }
+        }
+        if (vol < 0.0)
+            for (size_t i = 0; i < qt; ++i) flip[queue[i]] = (int8_t)-flip[queue[i]];
+    }
+    for (size_t t = 0; t < nf; ++t)
+        if (flip[t] < 0)
+            for (int k = 0; k < 3; ++k) normal[3 * t + k] = -normal[3 * t + k];
+    mdc__free(al, flip);
+    mdc__free(al, queue);
+    return 1;
+}
+
+static int area_cmp(const void *x, const void *y)
+{
+    const double *a = (const double *)x, *b = (const double *)y;
+    if (a[0] != b[0]) return a[0] < b[0] ? -1 : 1;
+    return a[1] < b[1] ? -1 : a[1] > b[1];
+}
+
+/* Joins each crease region below min_area of its part to the region of its
+ * own component it shares the longest border with, smallest first: a
+ * crease that cuts a limb into pieces too small to stand must give the
+ * limb back, not let its pieces drift one by one into the body across the
+ * sweep's cut. Regions ids are then as merge_weak leaves them. */
+static mdc_status merge_tiny(const mdc__alloc *al, const mdc_mesh *m, const double *q, const uint32_t *tri_comp,
+                             uint32_t *region, size_t ncomp, size_t *next, double min_area)
+{
+    const size_t nf = m->nf;
+    size_t nb = 0, cap = 0, nreg = *next, npair = 0;
+    bedge *be = NULL;
+    uint32_t *parent = NULL, *newid = NULL, *pair_off = NULL;
+    double *area = NULL, *part_area = NULL, *order = NULL, *pair_len = NULL;
+    uint32_t *pair_b = NULL;
+    mdc_status st = MDC_ERROR_OUT_OF_MEMORY;
+    parent = (uint32_t *)mdc__malloc_array(al, nreg, sizeof(uint32_t));
+    newid = (uint32_t *)mdc__malloc_array(al, nreg, sizeof(uint32_t));
+    pair_off = (uint32_t *)mdc__calloc_array(al, nreg + 1, sizeof(uint32_t));
+    area = (double *)mdc__calloc_array(al, nreg, sizeof(double));
+    order = (double *)mdc__malloc_array(al, nreg, 2 * sizeof(double));
+    part_area = (double *)mdc__calloc_array(al, m->nparts ? m->nparts : 1, sizeof(double));
+    if (!parent || !newid || !pair_off || !area || !order || !part_area) goto done;
+    for (size_t t = 0; t < nf; ++t) {
+        const uint32_t *tv = m->tri + 3 * t;
+        double a = mdc__tri_area(q + 3 * (size_t)tv[0], q + 3 * (size_t)tv[1], q + 3 * (size_t)tv[2]);
+        area[region[t]] += a;
+        part_area[m->face_part[t]] += a;
+    }
+    for (size_t e = 0; e < m->ne; ++e) {
+        uint32_t f, g;
+        if (m->edge_face_off[e + 1] - m->edge_face_off[e] != 2) continue;
+        f = m->edge_face[m->edge_face_off[e]];
+        g = m->edge_face[m->edge_face_off[e] + 1];
+        if (tri_comp[f] != tri_comp[g] || region[f] == region[g]) continue;
+        if (nb + 2 > cap) {
+            size_t nc = cap ? 2 * cap : 256;
+            bedge *b2 = (bedge *)mdc__realloc_array(al, be, nc, sizeof(bedge));
+            if (!b2) goto done;
+            be = b2;
+            cap = nc;
+        }
+        be[nb].a = region[f];
+        be[nb].b = region[g];
+        be[nb].e = (uint32_t)e;
+        be[nb].fold = 0.0f;
+        ++nb;
+        be[nb] = be[nb - 1];
+        be[nb].a = region[g];
+        be[nb].b = region[f];
+        ++nb;
+    }
+    if (nb) qsort(be, nb, sizeof *be, bedge_cmp);
+    /* the pairs of each region with their border lengths, CSR by region */
+    pair_b = (uint32_t *)mdc__malloc_array(al, nb ? nb : 1, sizeof(uint32_t));
+    pair_len = (double *)mdc__malloc_array(al, nb ? nb : 1, sizeof(double));
+    if (!pair_b || !pair_len) goto done;
+    for (size_t i = 0; i < nb;) {
+        size_t j = i;
+        double len = 0.0;
+        for (; j < nb && be[j].a == be[i].a && be[j].b == be[i].b; ++j) {
+            const uint32_t e = be[j].e;
+            const double *pa = q + 3 * (size_t)m->edge_v[2 * (size_t)e], *pb = q + 3 * (size_t)m->edge_v[2 * (size_t)e + 1];
+            double dx = pa[0] - pb[0], dy = pa[1] - pb[1], dz = pa[2] - pb[2];
+            len += sqrt(dx * dx + dy * dy + dz * dz);
+        }
+        pair_b[npair] = be[i].b;
+        pair_len[npair] = len;
+        pair_off[be[i].a + 1]++;
+        ++npair;
+        i = j;
+    }
+    for (size_t r = 0; r < nreg; ++r) pair_off[r + 1] += pair_off[r];
+    for (size_t r = 0; r < nreg; ++r) {
+        parent[r] = (uint32_t)r;
+        order[2 * r] = area[r];
+        order[2 * r + 1] = (double)r;
+    }
+    qsort(order, nreg, 2 * sizeof(double), area_cmp);
+    {
+        /* a region's part: that of any of its triangles */
+        uint32_t *rpart = newid;
+        memset(rpart, 0, nreg * sizeof(uint32_t)); /* ids without triangles: merged away before */
+        for (size_t t = 0; t < nf; ++t) rpart[region[t]] = m->face_part[t];
+        for (size_t k = 0; k < nreg; ++k) {
+            uint32_t r = (uint32_t)order[2 * k + 1], root = mdc__uf_find(parent, r), best = NONE;
+            double bl = -1.0;
+            if (!(area[root] < min_area * part_area[rpart[r]])) continue;
+            for (uint32_t i = pair_off[r]; i < pair_off[r + 1]; ++i) {
+                uint32_t o = mdc__uf_find(parent, pair_b[i]);
+                if (o == root) continue;
+                if (pair_len[i] > bl || (pair_len[i] == bl && o < best)) {
+                    bl = pair_len[i];
+                    best = o;
+                }
+            }
+            if (best == NONE) continue;
+            /* the lower id stays the root, so a component keeps its own id */
+            if (best < root) {
+                parent[root] = best;
+                area[best] += area[root];
+            } else {
+                parent[best] = root;
+                area[root] += area[best];
+            }
+        }
+    }
+    memset(newid, 0xff, nreg * sizeof(uint32_t));
+    *next = ncomp;
+    for (size_t t = 0; t < nf; ++t) {
+        uint32_t r = mdc__uf_find(parent, region[t]);
+        if (newid[r] == NONE) newid[r] = r < ncomp ? r : (uint32_t)(*next)++;
+        region[t] = newid[r];
+    }
+    st = MDC_OK;
+done:
+    mdc__free(al, be);
+    mdc__free(al, parent);
+    mdc__free(al, newid);
+    mdc__free(al, pair_off);
+    mdc__free(al, pair_b);
+    mdc__free(al, pair_len);
+    mdc__free(al, area);
+    mdc__free(al, order);
+    mdc__free(al, part_area);
+    return st;
+}
+
 mdc_status mdc__crease_regions(const mdc__alloc *al, const mdc_mesh *m, const double *q,
                                const mdc__crease_params *cp, uint32_t *tri_comp, size_t *ncomp,
                                mdc_diag *diag)
@@ -514,7 +732,8 @@ mdc_status mdc__crease_regions(const mdc__alloc *al, const mdc_mesh *m, const do
     double *normal = NULL;
     uint8_t *crease = NULL;
     float *fold = NULL;
-    uint32_t *region = NULL, *stack = NULL, *first = NULL;
+    double *href = NULL;
+    uint32_t *region = NULL, *stack = NULL, *first = NULL, *estamp = NULL;
     size_t next = *ncomp;
     mdc_status st = MDC_ERROR_OUT_OF_MEMORY;
 
@@ -522,16 +741,40 @@ mdc_status mdc__crease_regions(const mdc__alloc *al, const mdc_mesh *m, const do
     normal = (double *)mdc__malloc_array(al, nf, 3 * sizeof(double));
     crease = (uint8_t *)mdc__calloc_array(al, m->ne ? m->ne : 1, 1);
     fold = (float *)mdc__malloc_array(al, m->ne ? m->ne : 1, sizeof(float));
+    href = (double *)mdc__calloc_array(al, m->nparts ? m->nparts : 1, sizeof(double));
     region = (uint32_t *)mdc__malloc_array(al, nf, sizeof(uint32_t));
+    estamp = (uint32_t *)mdc__malloc_array(al, m->ne ? m->ne : 1, sizeof(uint32_t));
     stack = (uint32_t *)mdc__malloc_array(al, nf, sizeof(uint32_t));
     first = (uint32_t *)mdc__malloc_array(al, *ncomp ? *ncomp : 1, sizeof(uint32_t));
-    if (!normal || !crease || !fold || !region || !stack || !first) goto done;
-    for (size_t t = 0; t < nf; ++t) face_normal(q, m->tri + 3 * t, normal + 3 * t);
+    if (!normal || !crease || !fold || !href || !region || !estamp || !stack || !first) goto done;
+    memset(estamp, 0xff, (m->ne ? m->ne : 1) * sizeof(uint32_t));
+    for (size_t t = 0; t < nf; ++t) {
+        const uint32_t *tv = m->tri + 3 * t;
+        face_normal(q, tv, normal + 3 * t);
+        href[m->face_part[t]] += mdc__tri_area(q + 3 * (size_t)tv[0], q + 3 * (size_t)tv[1], q + 3 * (size_t)tv[2]);
+    }
+    /* the spacing of REF_TRIANGLES equilateral triangles over the part:
+     * their centroids lie sqrt(4 A / (sqrt(3) n)) / sqrt(3) apart */
+    for (size_t p = 0; p < m->nparts; ++p) href[p] = sqrt(4.0 * href[p] / (sqrt(3.0) * REF_TRIANGLES)) / sqrt(3.0);
+    if (!orient_normals(al, m, q, normal)) goto done;
     for (size_t e = 0; e < m->ne; ++e) {
-        fold[e] = (float)fold_angle(m, q, normal, tri_comp, (uint32_t)e);
+        fold[e] = (float)fold_angle(m, q, normal, tri_comp, href, (uint32_t)e);
         crease[e] = (uint8_t)(fold[e] > cp->angle);
     }
-    if (cp->bridge > 0.0 && !bridge_all(al, m, q, tri_comp, crease, cp->bridge)) goto done;
+    if (cp->bridge > 0.0) {
+        uint32_t *vpart = (uint32_t *)mdc__calloc_array(al, m->nv ? m->nv : 1, sizeof(uint32_t));
+        double *unit = (double *)mdc__malloc_array(al, m->nparts ? m->nparts : 1, sizeof(double));
+        int ok = vpart && unit;
+        if (ok) {
+            for (size_t t = 0; t < nf; ++t)
+                for (int k = 0; k < 3; ++k) vpart[m->tri[3 * t + k]] = m->face_part[t];
+            for (size_t p = 0; p < m->nparts; ++p) unit[p] = href[p] > 0.0 ? href[p] / 64.0 : 1.0;
+            ok = bridge_all(al, m, q, tri_comp, unit, vpart, crease, cp->bridge);
+        }
+        mdc__free(al, vpart);
+        mdc__free(al, unit);
+        if (!ok) goto done;
+    }
     memset(region, 0xff, nf * sizeof(uint32_t));
     memset(first, 0xff, (*ncomp ? *ncomp : 1) * sizeof(uint32_t));
     /* regions in order of their lowest triangle; the first region of each
@@ -560,7 +803,11 @@ mdc_status mdc__crease_regions(const mdc__alloc *al, const mdc_mesh *m, const do
             uint32_t t = stack[--sp];
             for (int k = 0; k < 3; ++k) {
                 uint32_t e = m->face_edge[3 * (size_t)t + k];
-                if (crease[e]) continue;
+                /* an edge's triangles are looked at once per region: an
+                 * edge that many share (copies, cleanup off) would be
+                 * scanned once per triangle */
+                if (crease[e] || estamp[e] == id) continue;
+                estamp[e] = id;
                 for (uint32_t i = m->edge_face_off[e]; i < m->edge_face_off[e + 1]; ++i) {
                     uint32_t g = m->edge_face[i];
                     if (region[g] != NONE || tri_comp[g] != c) continue;
@@ -569,6 +816,10 @@ mdc_status mdc__crease_regions(const mdc__alloc *al, const mdc_mesh *m, const do
                 }
             }
         }
+    }
+    if (cp->min_area > 0.0 && next > *ncomp) {
+        st = merge_tiny(al, m, q, tri_comp, region, *ncomp, &next, cp->min_area);
+        if (st != MDC_OK) goto done;
     }
     if (cp->strength > 0.0 && next > *ncomp) {
         st = merge_weak(al, m, q, fold, tri_comp, region, *ncomp, &next, cp->strength);
@@ -582,7 +833,9 @@ done:
     mdc__free(al, normal);
     mdc__free(al, crease);
     mdc__free(al, fold);
+    mdc__free(al, href);
     mdc__free(al, region);
+    mdc__free(al, estamp);
     mdc__free(al, stack);
     mdc__free(al, first);
     if (st == MDC_ERROR_OUT_OF_MEMORY) return mdc__fail_simple(diag, st, "out of memory finding crease regions");

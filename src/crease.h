@@ -13,6 +13,8 @@ typedef struct mdc__crease_params {
     double strength;     /* radians: regions of one component whose common
                             boundary folds by less than this on average
                             join again (0: none) */
+    double min_area;     /* a region below this share of its part's area
+                            joins a region of its own component first */
     double band;         /* a region between a crease and another
                             component lower than this many radii joins
                             that component (0: none) */

@@ -417,7 +417,15 @@ TEST(split_cut_triangles)
         sm.struct_size = sizeof sm;
         /* not asked for: not there */
         ASSERT_STATUS(mdc_decomp_get_split_mesh(r.decomp, &sm), MDC_ERROR_INVALID_ARGUMENT);
+        /* the split is of the sweep's planar cuts: the paper's method alone,
+         * whose component boundaries all come from cutting planes (a crease
+         * boundary follows mesh edges and needs no split) */
         MDC_DECOMP_PARAMS_INIT(&dp);
+        dp.paper_only = 1;
+        mdc_decomp_free(r.decomp);
+        r.decomp = NULL;
+        ASSERT_STATUS(mdc_decompose(r.mesh, &dp, &r.decomp, NULL), MDC_OK);
+        r.components = mdc_decomp_component_count(r.decomp);
         dp.split_cut_triangles = 1;
         ASSERT_STATUS(mdc_decompose(r.mesh, &dp, &d, NULL), MDC_OK);
         ASSERT_STATUS(mdc_decomp_get_split_mesh(d, &sm), MDC_OK);
@@ -565,7 +573,11 @@ TEST(scale_invariance)
  * component, the regions' components must differ, and none may be the
  * component of the body region (body[f] nonzero). Returns 0 on success,
  * else a line number to report. */
-static int limbs_separate(const mdc_decomp *d, const int *in, const uint8_t *body, size_t nf, int nq)
+/* share: the least fraction of each limb's faces its best component must
+ * hold (the paper's sweep alone cuts a leg once, at the body; the crease
+ * stage may cut it again at a joint or a hoof). */
+static int limbs_separate(const mdc_decomp *d, const int *in, const uint8_t *body, size_t nf, int nq,
+                          double share)
 {
     const uint32_t *l = mdc_decomp_face_labels(d);
     const size_t nc = mdc_decomp_component_count(d);
@@ -589,7 +601,7 @@ static int limbs_separate(const mdc_decomp *d, const int *in, const uint8_t *bod
             if (count[(size_t)q * nc + c] > count[(size_t)q * nc + bi]) bi = c;
         if (q < nq) {
             best[q] = (uint32_t)bi;
-            if (10 * count[(size_t)q * nc + bi] < 9 * total[q]) bad = __LINE__;
+            if ((double)count[(size_t)q * nc + bi] < share * (double)total[q]) bad = __LINE__;
         } else {
             for (int r = 0; r < nq; ++r)
                 if (best[r] == bi) bad = __LINE__;
@@ -604,7 +616,10 @@ static int limbs_separate(const mdc_decomp *d, const int *in, const uint8_t *bod
 
 /* The cow's four legs and the man's two legs are parts of their own: the
  * sweep looks past a first piece too small to stand (hooves, toes)
- * instead of stopping at it. */
+ * instead of stopping at it. With the paper's method alone each leg is one
+ * component (90% of its faces); with the added stages each leg's largest
+ * component holds most of it, and no leg shares it with another or with
+ * the body. */
 TEST(limbs_of_real_meshes)
 {
     static const struct {
@@ -632,7 +647,6 @@ TEST(limbs_of_real_meshes)
             printf("  skip: no %s\n", path);
             continue;
         }
-        ASSERT_STATUS(mdc_decompose(m, NULL, &d, NULL), MDC_OK);
         st.struct_size = sizeof st;
         ASSERT_STATUS(mdc_mesh_get_stats(m, &st), MDC_OK);
         lo = st.bbox_min[cases[i].up];
@@ -671,14 +685,21 @@ TEST(limbs_of_real_meshes)
             if (h > cases[i].below) continue;
             in[fm[t]] = (c[cases[i].side] > mid_side) + (cases[i].nq == 4 ? 2 * (c[cases[i].depth] > mid_depth) : 0);
         }
-        why = limbs_separate(d, in, body, nin, cases[i].nq);
-        printf("  %s: %zu components, legs %s\n", cases[i].name, mdc_decomp_component_count(d),
-               why ? "not separate" : "each their own part");
-        if (why) printf("  (limbs_separate line %d)\n", why);
-        ASSERT_EQ(why, 0);
+        for (int paper = 1; paper >= 0; --paper) {
+            mdc_decomp_params dp;
+            MDC_DECOMP_PARAMS_INIT(&dp);
+            dp.paper_only = paper;
+            ASSERT_STATUS(mdc_decompose(m, &dp, &d, NULL), MDC_OK);
+            why = limbs_separate(d, in, body, nin, cases[i].nq, paper ? 0.9 : 0.5);
+            printf("  %s (%s): %zu components, legs %s\n", cases[i].name, paper ? "paper only" : "all stages",
+                   mdc_decomp_component_count(d), why ? "not separate" : "each their own part");
+            if (why) printf("  (limbs_separate line %d)\n", why);
+            ASSERT_EQ(why, 0);
+            mdc_decomp_free(d);
+            d = NULL;
+        }
         free(in);
         free(body);
-        mdc_decomp_free(d);
         mdc_mesh_free(m);
     }
 }
