@@ -39,12 +39,12 @@
  * must not become creases everywhere). */
 #define REF_TRIANGLES 16384.0
 #define MAX_SCALE 8.0
-#ifndef MAX_VISIT
-#define MAX_VISIT 4096
-#ifndef RCAP
+/* the most vertices one bridging search settles */
+#define MAX_VISIT 1024
+/* the shortest crease curve whose ends are bridged, in reference spacings */
+#define MIN_CURVE 1.0
+/* the longest bridge, in reference spacings (fold_angle) */
 #define RCAP 4.0
-#endif
-#endif
 
 static void face_normal(const double *q, const uint32_t *tv, double *n)
 {
@@ -162,7 +162,8 @@ static int on_border(const bridge_state *b, uint32_t v, uint32_t c)
     return 0;
 }
 
-/* Distances along the crease curve from endpoint v, up to `limit`. */
+/* Distances along the crease curve from endpoint v, up to `limit` and
+ * MAX_VISIT vertices (a vertex not reached counts as far along the curve). */
 static void curve_distances(bridge_state *b, uint32_t v, uint32_t limit)
 {
     const mdc_mesh *m = b->m;
@@ -170,7 +171,7 @@ static void curve_distances(bridge_state *b, uint32_t v, uint32_t limit)
     b->cstamp[v] = b->run;
     b->cd[v] = 0;
     b->queue[qt++] = v;
-    while (qh < qt) {
+    while (qh < qt && qh < MAX_VISIT) {
         uint32_t x = b->queue[qh++];
         for (uint32_t i = m->vert_face_off[x]; i < m->vert_face_off[x + 1]; ++i) {
             uint32_t f = m->vert_face[i];
@@ -321,6 +322,8 @@ static int bridge_all(const mdc__alloc *al, const mdc_mesh *m, const double *q, 
         }
         if (c == NONE) continue;
         if (cap < radius) radius = cap;
+        /* a curve shorter than MIN_CURVE spacings is a dent, or noise */
+        if (b.curve_len[mdc__uf_find(b.curve, v)] < (uint32_t)(MIN_CURVE * 64.0)) continue;
         bridge_end(&b, v, c, radius < 1e6 ? (uint32_t)radius : 1000000u, MAX_VISIT);
     }
     ok = 1;
