@@ -8,6 +8,7 @@
 #include "test.h"
 
 #include <float.h>
+#include <math.h>
 
 typedef struct gate {
     const char *name;
@@ -704,6 +705,165 @@ TEST(limbs_of_real_meshes)
     }
 }
 
+/* A terraced block: an n x n grid of cells whose top is at height 1, but
+ * at 2 over the middle half of each side, with a flat bottom at 0 and
+ * walls, closed and wound outwards (flip: every face the other way). A
+ * raised square with a concave crease all round its foot and no limb: the
+ * skeleton tells nothing, the crease tells the two parts. */
+static mdc_mesh *terrace(int n, int flip)
+{
+    const int w = n + 1;
+    const size_t nv = 2 * (size_t)w * (size_t)w, nf = 4 * (size_t)n * (size_t)n + 8 * (size_t)n;
+    double *p = (double *)malloc(3 * nv * sizeof(double));
+    uint32_t *t = (uint32_t *)malloc(3 * nf * sizeof(uint32_t));
+    size_t k = 0;
+    mdc_mesh *m = NULL;
+    if (!p || !t) goto done;
+#define TOP(i, j) ((uint32_t)((i) * w + (j)))
+#define BOT(i, j) ((uint32_t)(w * w + (i) * w + (j)))
+#define TRI(a, b, c)                                   \
+    do {                                               \
+        t[3 * k] = (a);                                \
+        t[3 * k + 1] = flip ? (c) : (b);               \
+        t[3 * k + 2] = flip ? (b) : (c);               \
+        ++k;                                           \
+    } while (0)
+    for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j) {
+            int raised = 4 * i >= n && 4 * i <= 3 * n && 4 * j >= n && 4 * j <= 3 * n;
+            double *a = p + 3 * TOP(i, j), *b = p + 3 * BOT(i, j);
+            a[0] = b[0] = (double)i / n * 4.0;
+            a[1] = b[1] = (double)j / n * 4.0;
+            a[2] = raised ? 2.0 : 1.0;
+            b[2] = 0.0;
+        }
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            TRI(TOP(i, j), TOP(i + 1, j), TOP(i + 1, j + 1));
+            TRI(TOP(i, j), TOP(i + 1, j + 1), TOP(i, j + 1));
+            TRI(BOT(i, j), BOT(i + 1, j + 1), BOT(i + 1, j));
+            TRI(BOT(i, j), BOT(i, j + 1), BOT(i + 1, j + 1));
+        }
+    /* walls: each top border edge a -> b, as the top faces run it */
+    for (int i = 0; i < n; ++i) {
+        uint32_t e[4][4] = {{TOP(i, 0), TOP(i + 1, 0), BOT(i, 0), BOT(i + 1, 0)},
+                            {TOP(n, i), TOP(n, i + 1), BOT(n, i), BOT(n, i + 1)},
+                            {TOP(i + 1, n), TOP(i, n), BOT(i + 1, n), BOT(i, n)},
+                            {TOP(0, i + 1), TOP(0, i), BOT(0, i + 1), BOT(0, i)}};
+        for (int s = 0; s < 4; ++s) {
+            TRI(e[s][1], e[s][0], e[s][2]);
+            TRI(e[s][1], e[s][2], e[s][3]);
+        }
+    }
+#undef TOP
+#undef BOT
+#undef TRI
+    if (mdc_mesh_create(p, MDC_FLOAT64, nv, 0, t, k, NULL, &m, NULL) != MDC_OK) m = NULL;
+done:
+    free(p);
+    free(t);
+    return m;
+}
+
+/* The share of the raised faces (centroid above 1.5) that the raised
+ * faces' most common component holds, and whether that component holds
+ * faces of the base (centroid below 0.5) too. */
+static double raised_share(const mdc_mesh *m, const uint32_t *l, size_t nc, int *shared_with_base)
+{
+    const double *p = mdc_mesh_positions(m);
+    const uint32_t *t = mdc_mesh_triangles(m);
+    size_t *count = (size_t *)calloc(nc, sizeof(size_t)), raised = 0, best = 0;
+    *shared_with_base = 1;
+    if (!count) return 0.0;
+    for (size_t f = 0; f < mdc_mesh_triangle_count(m); ++f) {
+        double z = (p[3 * (size_t)t[3 * f] + 2] + p[3 * (size_t)t[3 * f + 1] + 2] + p[3 * (size_t)t[3 * f + 2] + 2]) / 3.0;
+        if (z > 1.5) {
+            count[l[f]]++;
+            raised++;
+        }
+    }
+    for (size_t c = 1; c < nc; ++c)
+        if (count[c] > count[best]) best = c;
+    *shared_with_base = 0;
+    for (size_t f = 0; f < mdc_mesh_triangle_count(m); ++f) {
+        double z = (p[3 * (size_t)t[3 * f] + 2] + p[3 * (size_t)t[3 * f + 1] + 2] + p[3 * (size_t)t[3 * f + 2] + 2]) / 3.0;
+        if (z < 0.5 && l[f] == best) *shared_with_base = 1;
+    }
+    {
+        double share = raised ? (double)count[best] / (double)raised : 0.0;
+        free(count);
+        return share;
+    }
+}
+
+/* The crease stage cuts the terrace's raised square from its base, at two
+ * densities and either winding, with the same labels both ways; with the
+ * stage off (paper_only, or crease_angle 0) the labels are those of the
+ * paper's method, bit for bit; an angle beyond every fold cuts nothing. */
+TEST(crease_regions_cut_a_terrace)
+{
+    static const int sizes[] = {24, 64};
+    for (size_t i = 0; i < sizeof sizes / sizeof sizes[0]; ++i) {
+        mdc_mesh *m = terrace(sizes[i], 0), *mf = terrace(sizes[i], 1);
+        mdc_decomp *d = NULL, *df = NULL, *dp0 = NULL, *da0 = NULL, *dbig = NULL;
+        mdc_decomp_params p;
+        int shared = 1;
+        double share;
+        ASSERT_TRUE(m != NULL && mf != NULL);
+        ASSERT_STATUS(mdc_decompose(m, NULL, &d, NULL), MDC_OK);
+        share = raised_share(m, mdc_decomp_face_labels(d), mdc_decomp_component_count(d), &shared);
+        printf("  terrace %d: %zu triangles, %zu components; the raised square's component holds %.3f of "
+               "it%s\n",
+               sizes[i], mdc_mesh_triangle_count(m), mdc_decomp_component_count(d), share,
+               shared ? " and some of the base" : ", none of the base");
+        ASSERT_TRUE(share > 0.95);
+        ASSERT_EQ(shared, 0);
+        /* winding does not matter */
+        ASSERT_STATUS(mdc_decompose(mf, NULL, &df, NULL), MDC_OK);
+        ASSERT_EQ(mdc_decomp_component_count(df), mdc_decomp_component_count(d));
+        ASSERT_TRUE(memcmp(mdc_decomp_face_labels(d), mdc_decomp_face_labels(df),
+                           mdc_mesh_input_face_count(m) * sizeof(uint32_t)) == 0);
+        /* the two ways to turn the stage off agree */
+        MDC_DECOMP_PARAMS_INIT(&p);
+        p.paper_only = 1;
+        ASSERT_STATUS(mdc_decompose(m, &p, &dp0, NULL), MDC_OK);
+        MDC_DECOMP_PARAMS_INIT(&p);
+        p.crease_angle = 0.0;
+        ASSERT_STATUS(mdc_decompose(m, &p, &da0, NULL), MDC_OK);
+        {
+            int sh0 = 0;
+            double s0 = raised_share(m, mdc_decomp_face_labels(dp0), mdc_decomp_component_count(dp0), &sh0);
+            printf("  terrace %d, paper only: %zu components, %.3f of the raised square in one%s\n", sizes[i],
+                   mdc_decomp_component_count(dp0), s0, sh0 ? " with some of the base" : "");
+        }
+        ASSERT_EQ(mdc_decomp_component_count(dp0), mdc_decomp_component_count(da0));
+        ASSERT_TRUE(memcmp(mdc_decomp_face_labels(dp0), mdc_decomp_face_labels(da0),
+                           mdc_mesh_input_face_count(m) * sizeof(uint32_t)) == 0);
+        /* folds are at most 90 degrees here, scaled at most 8 times */
+        MDC_DECOMP_PARAMS_INIT(&p);
+        p.crease_angle = 180.0;
+        ASSERT_STATUS(mdc_decompose(m, &p, &dbig, NULL), MDC_OK);
+        ASSERT_EQ(mdc_decomp_component_count(dbig), mdc_decomp_component_count(dp0));
+        /* out of range */
+        MDC_DECOMP_PARAMS_INIT(&p);
+        p.crease_angle = -1.0;
+        ASSERT_STATUS(mdc_decompose(m, &p, &dbig, NULL), MDC_ERROR_INVALID_ARGUMENT);
+        p.crease_angle = 6.0;
+        p.crease_bridge = NAN;
+        ASSERT_STATUS(mdc_decompose(m, &p, &dbig, NULL), MDC_ERROR_INVALID_ARGUMENT);
+        p.crease_bridge = 1.0;
+        p.crease_band = 1e9;
+        ASSERT_STATUS(mdc_decompose(m, &p, &dbig, NULL), MDC_ERROR_INVALID_ARGUMENT);
+        mdc_decomp_free(d);
+        mdc_decomp_free(df);
+        mdc_decomp_free(dp0);
+        mdc_decomp_free(da0);
+        mdc_decomp_free(dbig);
+        mdc_mesh_free(m);
+        mdc_mesh_free(mf);
+    }
+}
+
 int main(void)
 {
     RUN(exact_part_counts);
@@ -718,5 +878,6 @@ int main(void)
     RUN(split_cut_triangles);
     RUN(scale_invariance);
     RUN(limbs_of_real_meshes);
+    RUN(crease_regions_cut_a_terrace);
     return TEST_FINISH();
 }

@@ -60,3 +60,14 @@ add_test(NAME quality_li2001_shapes
   COMMAND quality --decomposer li2001 --no-psb --exact-parts
           --shapes capsule,step,neck,bent,dumbbell,y,jack4,jack6,table)
 set_tests_properties(quality_li2001_psb quality_li2001_shapes PROPERTIES TIMEOUT 300)
+
+# Issue 16's gate on the PSB training set (the four models above and the
+# 57 of the benchmark's own folder, 19 categories): the mean RI error over
+# the 61 models may rise at most 0.005 above the figure recorded in
+# docs/algorithm.md ("Beyond the paper"), and no category's mean may pass
+# the worst recorded there. Skipped without the shared data.
+set(_mdc_psb_train "${MDC_SHARED_DIR}/data/psb")
+add_test(NAME quality_psb_training
+  COMMAND quality --decomposer li2001 --no-shapes --psb-dir "${_mdc_psb_dir}" --psb-dir "${_mdc_psb_train}"
+          --skip-without-psb --psb-ri-mean 0:0.1444 --max-category-ri 0.30)
+set_tests_properties(quality_psb_training PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)

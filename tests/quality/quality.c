@@ -265,7 +265,7 @@ typedef struct options {
     size_t npsb_dirs;
     const char *cv; /* ';'-separated parameter sets, or NULL */
     mdc_decomp_params params;
-    int psb, run_shapes, json, exact_parts, require_psb;
+    int psb, run_shapes, json, exact_parts, require_psb, skip_without_psb;
     double max_ri, max_ri_mean, max_category_ri;
     double psb_lo, psb_hi, shapes_lo, shapes_hi;
 } options;
@@ -295,6 +295,7 @@ static void usage(FILE *f)
           "  --shapes-ri-mean LO:HI  the same for the synthetic shapes\n"
           "  --exact-parts        fail when a shape's found parts differ from expected\n"
           "  --require-psb        fail when no PSB model is found (default: skip)\n"
+          "  --skip-without-psb   exit 77 (a skipped test) when no PSB model is found\n"
           "  --json               one JSON object instead of the table\n"
           "  --list               list decomposers and shapes, then exit\n",
           f);
@@ -799,6 +800,7 @@ int main(int argc, char **argv)
             else if (strcmp(a, "--no-shapes") == 0) o.run_shapes = 0;
             else if (strcmp(a, "--exact-parts") == 0) o.exact_parts = 1;
             else if (strcmp(a, "--require-psb") == 0) o.require_psb = 1;
+            else if (strcmp(a, "--skip-without-psb") == 0) o.skip_without_psb = 1;
             else if (strcmp(a, "--json") == 0) o.json = 1;
             else if (strcmp(a, "--list") == 0) list = 1;
             else if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
@@ -860,6 +862,10 @@ int main(int argc, char **argv)
         else print_table(&decomposers[k], &r);
         if (!o.json && o.psb && means_of(&r, "psb", NULL).n == 0)
             printf("(no PSB model in the PSB folders: skipped)\n");
+        if (o.psb && o.skip_without_psb && means_of(&r, "psb", NULL).n == 0) {
+            free(r.v);
+            return 77;
+        }
         first = 0;
         failures += check(&decomposers[k], &o, &r);
         free(r.v);
