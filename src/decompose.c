@@ -33,7 +33,7 @@ void mdc_decomp_params_init(mdc_decomp_params *p, size_t struct_size)
     d.split_cut_triangles = 0;
     d.min_component_area = 0.01;
     d.paper_only = 0;
-    d.crease_angle = 6.0;
+    d.crease_angle = 5.0;
     d.crease_bridge = 1.0;
     d.crease_strength = 0.0;
     d.crease_band = 1.0;
