@@ -74,6 +74,7 @@ typedef struct options {
     const char *out_profile;
     const char *out_plot;
     const char *out_render;
+    const char *render_labels; /* --render-labels: a .seg to colour by */
     mdx_render_options render;
     int skeleton_overlay;
     int color_by;
@@ -98,6 +99,7 @@ enum {
     OPT_UP,
     OPT_OVERLAY,
     OPT_COLOR_BY,
+    OPT_RENDER_LABELS,
     OPT_LAST_STAGE,
     OPT_ADVANCE,
     OPT_FIXED_STEP,
@@ -150,6 +152,9 @@ static const option_row option_table[] = {
     {"--color-by", "KIND", OPT_COLOR_BY,
      "component (default), branch (the branch whose ATL holds each face; one more colour for the "
      "faces of skeleton edges in no branch) or none"},
+    {"--render-labels", "IN.seg", OPT_RENDER_LABELS,
+     "colour the picture by these labels (one per input face, as --seg writes them, or a human "
+     "segmentation of the benchmark) instead of the components"},
     {"--skeleton-overlay", NULL, OPT_OVERLAY, "draw the skeleton over the picture (skeletal solid, virtual dashed)"},
     {"--view", "AZ,EL", OPT_VIEW, "camera azimuth and elevation in degrees (default: a three-quarter view)"},
     {"--views", "N", OPT_VIEWS, "N views around the up axis in a grid, 1 to 16 (default 1)"},
@@ -371,6 +376,7 @@ static int apply_option(options *o, const option_row *row, const char *v)
     case OPT_PROFILE: o->out_profile = v; return 0;
     case OPT_PLOT: o->out_plot = v; return 0;
     case OPT_RENDER: o->out_render = v; return 0;
+    case OPT_RENDER_LABELS: o->render_labels = v; return 0;
     case OPT_OVERLAY: o->skeleton_overlay = 1; return 0;
     case OPT_SPLIT: o->decomp.split_cut_triangles = 1; return 0;
     case OPT_PAPER_ONLY: o->decomp.paper_only = 1; return 0;
@@ -863,6 +869,16 @@ static int write_render(run *r, const char *path)
     const uint32_t *labels = NULL;
     char err[256];
     int bad;
+    if (o->render_labels) {
+        mdc_diag d;
+        uint32_t *read = NULL;
+        size_t count = 0;
+        if (mdc_seg_read_file(o->render_labels, nin, NULL, &read, &count, &d) != MDC_OK)
+            return fail(r, EXIT_BAD_INPUT, "%s:%lld: %s", o->render_labels, (long long)d.line, d.message);
+        bad = mdx_render_mesh_png(path, r->mesh, read, nin, NULL, 0, NULL, NULL, 0, &o->render, err, sizeof err);
+        mdc_free(NULL, read);
+        return bad ? fail_support(r, path, err) : 0;
+    }
     if (o->color_by == COLOR_COMPONENT) {
         labels = mdc_decomp_face_labels(dc);
     } else if (o->color_by == COLOR_BRANCH) {

@@ -151,10 +151,16 @@ int psb_set_open(const char *dir, psb_set *set, char *err, size_t err_size)
                 return -1;
             }
         memset(&e, 0, sizeof e);
-        snprintf(e.name, sizeof e.name, "%s", id);
-        snprintf(e.category, sizeof e.category, "%s", cat);
-        snprintf(e.mesh_path, sizeof e.mesh_path, "%s/%s.off", dir, id);
-        snprintf(e.seg_prefix, sizeof e.seg_prefix, "%s/seg/%s/%s_", dir, id, id);
+        /* cat fits (checked above); a path too long for its field is an error */
+        memcpy(e.category, cat, strlen(cat) + 1);
+        if (snprintf(e.name, sizeof e.name, "%s", id) >= (int)sizeof e.name ||
+            snprintf(e.mesh_path, sizeof e.mesh_path, "%s/%s.off", dir, id) >= (int)sizeof e.mesh_path ||
+            snprintf(e.seg_prefix, sizeof e.seg_prefix, "%s/seg/%s/%s_", dir, id, id) >= (int)sizeof e.seg_prefix) {
+            snprintf(err, err_size, "%s:%zu: a path of model %s is too long", path, lineno, id);
+            fclose(f);
+            psb_set_close(set);
+            return -1;
+        }
         if (!set_push(set, &cap, &e)) {
             fclose(f);
             goto oom;
