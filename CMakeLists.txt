@@ -62,6 +62,7 @@ set(MDC_SOURCES
   src/io_off.c
   src/io_ply.c
   src/io_stl.c
+  src/io_gltf.c
   src/io_seg.c
   src/shapes.c
   src/shapes_rev.c

@@ -31,6 +31,8 @@ const char *mdc_format_name(mdc_format format)
     case MDC_FORMAT_STL: return "stl";
     case MDC_FORMAT_STL_ASCII: return "stl-ascii";
     case MDC_FORMAT_STL_BINARY: return "stl-binary";
+    case MDC_FORMAT_GLB: return "glb";
+    case MDC_FORMAT_GLTF: return "gltf";
     }
     return "unknown";
 }
@@ -60,6 +62,8 @@ mdc_format mdc_format_from_path(const char *path)
     if (mdc__token_is(dot + 1, s, "off")) return MDC_FORMAT_OFF;
     if (mdc__token_is(dot + 1, s, "ply")) return MDC_FORMAT_PLY;
     if (mdc__token_is(dot + 1, s, "stl")) return MDC_FORMAT_STL;
+    if (mdc__token_is(dot + 1, s, "glb")) return MDC_FORMAT_GLB;
+    if (mdc__token_is(dot + 1, s, "gltf")) return MDC_FORMAT_GLTF;
     return MDC_FORMAT_AUTO;
 }
 
@@ -844,6 +848,9 @@ mdc_status mdc__read_soup(const mdc__alloc *al, const mdc_mesh_params *params, m
     case MDC_FORMAT_STL:
     case MDC_FORMAT_STL_ASCII:
     case MDC_FORMAT_STL_BINARY: return mdc__read_stl_in(al, params, in, format, out, diag);
+    case MDC_FORMAT_GLB:
+    case MDC_FORMAT_GLTF:
+        return mdc__fail_simple(diag, MDC_ERROR_UNSUPPORTED, "glTF is written, not read (read OBJ, OFF, PLY or STL)");
     case MDC_FORMAT_AUTO: break;
     }
     return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT, "unknown format value %d", (int)format);
@@ -1081,6 +1088,7 @@ void mdc_write_params_init(mdc_write_params *p, size_t struct_size)
     d.struct_size = sizeof d;
     d.groups = 1;
     d.precision = 9;
+    d.up_axis = 1;
     if (struct_size > sizeof d) struct_size = sizeof d;
     if (struct_size < sizeof(size_t)) return;
     memcpy(p, &d, struct_size);
@@ -1102,6 +1110,7 @@ mdc_status mdc_mesh_write(const mdc_mesh *mesh, mdc_format format, const uint32_
     if (st != MDC_OK) return st;
     w.groups = labels && wp.groups;
     w.precision = wp.precision <= 0 ? 9 : wp.precision > 17 ? 17 : wp.precision;
+    w.up_axis = wp.up_axis;
     switch (format) {
     case MDC_FORMAT_OBJ:
     case MDC_FORMAT_OFF:
@@ -1111,7 +1120,9 @@ mdc_status mdc_mesh_write(const mdc_mesh *mesh, mdc_format format, const uint32_
     case MDC_FORMAT_PLY_BINARY_BE:
     case MDC_FORMAT_STL:
     case MDC_FORMAT_STL_ASCII:
-    case MDC_FORMAT_STL_BINARY: break;
+    case MDC_FORMAT_STL_BINARY:
+    case MDC_FORMAT_GLB:
+    case MDC_FORMAT_GLTF: break;
     case MDC_FORMAT_AUTO:
     default:
         return mdc__fail_simple(diag, MDC_ERROR_INVALID_ARGUMENT,
@@ -1125,6 +1136,8 @@ mdc_status mdc_mesh_write(const mdc_mesh *mesh, mdc_format format, const uint32_
     case MDC_FORMAT_STL:
     case MDC_FORMAT_STL_ASCII:
     case MDC_FORMAT_STL_BINARY: st = mdc__write_stl(mesh, format, &w, &o, diag); break;
+    case MDC_FORMAT_GLB:
+    case MDC_FORMAT_GLTF: st = mdc__write_gltf(mesh, format, labels, &w, &o, diag); break;
     default: st = mdc__write_ply(mesh, format, labels, &w, &o, diag); break;
     }
     if (st != MDC_OK) {
@@ -1152,7 +1165,7 @@ mdc_status mdc_mesh_write_file(const mdc_mesh *mesh, const char *path, mdc_forma
     if (format == MDC_FORMAT_AUTO) format = mdc_format_from_path(path);
     if (format == MDC_FORMAT_AUTO)
         return mdc__fail_simple(diag, MDC_ERROR_UNKNOWN_FORMAT,
-                                "cannot tell the format from the extension (.obj .off .ply .stl)");
+                                "cannot tell the format from the extension (.obj .off .ply .stl .glb .gltf)");
     errno = 0;
     f = fopen(path, "wb");
     if (!f)

@@ -295,6 +295,7 @@ mdc_status mdc__out_finish(mdc__out *o, mdc_diag *diag);
 typedef struct mdc__wopts {
     int groups;
     int precision; /* 1..17 */
+    int up_axis;   /* glTF: the input axis that is up (0 x, 1 y, 2 z); checked by the writer */
 } mdc__wopts;
 
 mdc_status mdc__write_obj(const mdc_mesh *m, const uint32_t *labels, const mdc__wopts *w,
@@ -305,6 +306,9 @@ mdc_status mdc__write_ply(const mdc_mesh *m, mdc_format format, const uint32_t *
                           const mdc__wopts *w, mdc__out *o, mdc_diag *diag);
 mdc_status mdc__write_stl(const mdc_mesh *m, mdc_format format, const mdc__wopts *w,
                           mdc__out *o, mdc_diag *diag);
+/* GLB or GLTF (src/io_gltf.c). */
+mdc_status mdc__write_gltf(const mdc_mesh *m, mdc_format format, const uint32_t *labels,
+                           const mdc__wopts *w, mdc__out *o, mdc_diag *diag);
 
 /* The colour of a label in every writer and in the renderer: sRGB, vivid,
  * consecutive labels far apart; MDC_MESH_NONE gets a neutral grey. */

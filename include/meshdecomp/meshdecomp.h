@@ -152,15 +152,17 @@ typedef enum mdc_format {
     MDC_FORMAT_PLY_BINARY_BE = 6,
     MDC_FORMAT_STL = 7,           /* reading: either STL; writing: binary */
     MDC_FORMAT_STL_ASCII = 8,
-    MDC_FORMAT_STL_BINARY = 9
+    MDC_FORMAT_STL_BINARY = 9,
+    MDC_FORMAT_GLB = 10,          /* glTF 2.0 binary (.glb); written, not read */
+    MDC_FORMAT_GLTF = 11          /* glTF 2.0 text (.gltf), buffer embedded; written, not read */
 } mdc_format;
 
 /* Returns a short static name ("obj", "ply-binary-le", "auto", ...), or
  * "unknown" for a value that is not an mdc_format. */
 MDC_API const char *mdc_format_name(mdc_format format);
 
-/* Returns the format implied by a path's extension (.obj .off .ply .stl,
- * case-insensitive), or MDC_FORMAT_AUTO when the extension is not one of
+/* Returns the format implied by a path's extension (.obj .off .ply .stl
+ * .glb .gltf, case-insensitive), or MDC_FORMAT_AUTO when the extension is not one of
  * them. The path is not opened. */
 MDC_API mdc_format mdc_format_from_path(const char *path);
 
@@ -358,6 +360,10 @@ typedef struct mdc_write_params {
      * so every written file reads back. Binary PLY stores doubles and is
      * always exact; binary STL stores floats. */
     int precision;
+    /* glTF: which input axis is up, 0 x, 1 y (default) or 2 z. The
+     * positions are written as read; the parent node turns this axis to
+     * +Y, glTF's up. Other formats ignore it. */
+    int up_axis;
 } mdc_write_params;
 
 MDC_API void mdc_write_params_init(mdc_write_params *params, size_t struct_size);
@@ -368,12 +374,17 @@ MDC_API void mdc_write_params_init(mdc_write_params *params, size_t struct_size)
 typedef int (*mdc_write_fn)(void *user, const void *data, size_t size);
 
 /* Writes the mesh in `format` (OBJ, OFF, PLY_ASCII, PLY_BINARY_LE,
- * PLY_BINARY_BE, PLY = binary LE, STL_ASCII, STL_BINARY, STL = binary).
- * labels may be NULL; STL carries none. Colours come from one fixed
+ * PLY_BINARY_BE, PLY = binary LE, STL_ASCII, STL_BINARY, STL = binary,
+ * GLB, GLTF). labels may be NULL; STL carries none. glTF gives each label
+ * a node "component_K" under one parent node, with its own mesh (float32
+ * positions and normals, 16- or 32-bit indices) and material (the label's
+ * colour); docs/formats.md says what else it holds. Colours come from one fixed
  * palette (the renderer's), so files and pictures agree. OBJ groups list
  * the faces label by label in increasing label order, each group in face
- * order. A binary STL header never begins with "solid". Fails with
- * MDC_ERROR_INVALID_ARGUMENT, MDC_ERROR_STRUCT_SIZE (params), MDC_ERROR_IO
+ * order. A binary STL header never begins with "solid". The same mesh,
+ * labels and params give the same bytes. Fails with
+ * MDC_ERROR_INVALID_ARGUMENT (also a used coordinate beyond the float
+ * range in binary STL or glTF, or an up_axis other than 0, 1, 2 for glTF), MDC_ERROR_STRUCT_SIZE (params), MDC_ERROR_IO
  * (the sink refused) or MDC_ERROR_OUT_OF_MEMORY (through the mesh's
  * allocator). */
 MDC_API mdc_status mdc_mesh_write(const mdc_mesh *mesh, mdc_format format,

@@ -59,6 +59,20 @@ MDC_API const uint8_t *mdc_skeleton_tree_edges(const mdc_decomp *decomp);
 /* vertex_count entries: the mesh part each skeleton vertex belongs to. */
 MDC_API const uint32_t *mdc_skeleton_vertex_parts(const mdc_decomp *decomp);
 
+/* Writes the skeleton as glTF 2.0, `format` MDC_FORMAT_GLB or
+ * MDC_FORMAT_GLTF: one node "skeleton" whose mesh has a LINES primitive
+ * for the skeletal edges and one for the virtual edges (a kind with no
+ * edge is left out; with no edge at all the node has no mesh), each with
+ * its own material, over the skeleton vertices in the mesh's coordinates.
+ * params: NULL or MDC_WRITE_PARAMS_INIT; only up_axis is read. The output
+ * goes to `write` as for mdc_mesh_write. Fails with
+ * MDC_ERROR_INVALID_ARGUMENT (NULL decomp or write, another format, a bad
+ * up_axis, a coordinate beyond the float range), MDC_ERROR_STRUCT_SIZE,
+ * MDC_ERROR_IO (the sink refused) or MDC_ERROR_OUT_OF_MEMORY. */
+MDC_API mdc_status mdc_skeleton_write(const mdc_decomp *decomp, mdc_format format,
+                                      const mdc_write_params *params,
+                                      mdc_write_fn write, void *user, mdc_diag *diag);
+
 /* ======================================================================== */
 /* Branches (paper sec. 5): available once MDC_STAGE_BRANCHES has run.       */
 
