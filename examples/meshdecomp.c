@@ -130,11 +130,12 @@ typedef struct option_row {
 static const option_row option_table[] = {
     {NULL, NULL, OPT_HEADING, "Outputs (none given: a summary on stdout):"},
     {"-o", "OUT", OPT_OUT, "the mesh coloured by component: .ply (face colours and a label property), .obj "
-                           "(g component_K groups), .off (face colours), .stl (geometry only)"},
+                           "(g component_K groups), .off (face colours), .stl (geometry only), .glb or .gltf (a node, mesh "
+                           "and material per component; --up names the up axis)"},
     {"--seg", "OUT.seg", OPT_SEG, "one component label per input face, 0-based, in input face order"},
     {"--skeleton", "OUT.obj", OPT_SKELETON,
      "the skeleton: v and l lines in groups skeletal, virtual and tree (the tree edges again), in the "
-     "mesh's coordinates"},
+     "mesh's coordinates; .glb or .gltf: LINES, skeletal and virtual edges apart"},
     {"--json", "OUT.json", OPT_JSON, "counts, components, branches, timings and parameters ('-': stdout)"},
     {"--profile", "OUT.csv", OPT_PROFILE,
      "the sweep samples as CSV, columns branch,t,F,H,critical and then F_smooth, "
@@ -569,6 +570,7 @@ typedef struct run {
     const mdc_mesh *mesh;
     const mdc_decomp *decomp;
     double t_load, t_decompose, t_outputs;
+    mdc_write_params write; /* glTF: up_axis from --up */
 } run;
 
 static int fail(run *r, int status, const char *fmt, ...) MDX_PRINTF_(3, 4);
@@ -658,7 +660,7 @@ static int write_split_mesh(run *r, const char *path, const mdc_split_mesh *sm)
     mp.cleanup = 0; /* keep every piece, in order, so that the labels line up */
     st = mdc_mesh_create(sm->positions, MDC_FLOAT64, sm->vertex_count, 0, sm->triangles, sm->triangle_count, &mp,
                          &cut, &d);
-    if (st == MDC_OK) st = mdc_mesh_write_file(cut, path, MDC_FORMAT_AUTO, sm->labels, NULL, &d);
+    if (st == MDC_OK) st = mdc_mesh_write_file(cut, path, MDC_FORMAT_AUTO, sm->labels, &r->write, &d);
     mdc_mesh_free(cut);
     return st == MDC_OK ? 0 : fail_diag(r, path, st, &d);
 }
@@ -680,7 +682,7 @@ static int write_mesh(run *r, const char *path)
     if (!labels) return fail(r, EXIT_BAD_INPUT, "%s: out of memory", path);
     /* the writers colour kept triangles; each takes its input face's label */
     for (size_t t = 0; t < nf; ++t) labels[t] = in_labels[map[t]];
-    st = mdc_mesh_write_file(m, path, MDC_FORMAT_AUTO, labels, NULL, &d);
+    st = mdc_mesh_write_file(m, path, MDC_FORMAT_AUTO, labels, &r->write, &d);
     free(labels);
     return st == MDC_OK ? 0 : fail_diag(r, path, st, &d);
 }
@@ -711,6 +713,26 @@ static void put_one_line(FILE *f, const char *s)
     for (; *s; ++s) fputc((unsigned char)*s < 0x20 ? '?' : *s, f);
 }
 
+static int file_sink(void *user, const void *data, size_t size)
+{
+    return fwrite(data, 1, size, (FILE *)user) == size ? 0 : 1;
+}
+
+/* --skeleton OUT.glb / OUT.gltf: the library's glTF skeleton writer. */
+static int write_skeleton_gltf(run *r, const char *path, mdc_format format)
+{
+    mdc_diag d;
+    mdc_status st;
+    FILE *f;
+    errno = 0;
+    f = fopen(path, "wb");
+    if (!f) return fail_write(r, path);
+    st = mdc_skeleton_write(r->decomp, format, &r->write, file_sink, f, &d);
+    if (fclose(f) != 0 && st == MDC_OK) return fail_write(r, path);
+    if (st != MDC_OK) remove(path);
+    return st == MDC_OK ? 0 : fail_diag(r, path, st, &d);
+}
+
 static int write_skeleton(run *r, const char *path)
 {
     const mdc_decomp *dc = r->decomp;
@@ -719,6 +741,8 @@ static int write_skeleton(run *r, const char *path)
     const uint32_t *ev = mdc_skeleton_edges(dc);
     const uint8_t *kind = mdc_skeleton_edge_kinds(dc), *tree = mdc_skeleton_tree_edges(dc);
     FILE *f;
+    mdc_format format = mdc_format_from_path(path);
+    if (format == MDC_FORMAT_GLB || format == MDC_FORMAT_GLTF) return write_skeleton_gltf(r, path, format);
     for (size_t e = 0; e < ne; ++e) {
         nskel += kind[e] == MDC_SKELETON_EDGE_SKELETAL;
         ntree += tree && tree[e];
@@ -1111,6 +1135,8 @@ int main(int argc, char **argv)
     if (!status) status = check_outputs(&o);
     if (status) return status;
     r.o = &o;
+    MDC_WRITE_PARAMS_INIT(&r.write);
+    r.write.up_axis = o.render.up_axis;
     r.prog.quiet = o.quiet;
     r.prog.tty = MDX_ISATTY(stderr);
     o.decomp.progress = on_progress;

@@ -11,6 +11,7 @@
 #include "io.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 enum {
@@ -18,9 +19,7 @@ enum {
     GL_UNSIGNED_INT = 5125,
     GL_FLOAT = 5126,
     GL_ARRAY_BUFFER = 34962,
-    GL_ELEMENT_ARRAY_BUFFER = 34963,
-    MODE_LINES = 1,
-    MODE_TRIANGLES = 4
+    GL_ELEMENT_ARRAY_BUFFER = 34963
 };
 
 /* Largest magnitude that rounds to a finite float. */
@@ -44,19 +43,18 @@ static void ju(jtext *j, uint64_t v)
     char t[20];
     jput(j, t, mdc__format_uint(t, v));
 }
-/* 17 digits: every double, and so every float, reads back exactly, which
- * the accessors' min and max need (validators compare them bit for bit). */
-static void jd(jtext *j, double v)
+/* Extras (area, bounding box) follow mdc_write_params.precision. */
+static void jdp(jtext *j, double v, int precision)
 {
     char t[32];
-    jput(j, t, mdc__format_double(t, v, 17));
+    jput(j, t, mdc__format_double(t, v, precision));
 }
-static void jvec(jtext *j, const double *v)
+static void jvec(jtext *j, const double *v, int precision)
 {
     js(j, "[");
     for (int k = 0; k < 3; ++k) {
         if (k) js(j, ",");
-        jd(j, v[k]);
+        jdp(j, v[k], precision);
     }
     js(j, "]");
 }
@@ -103,15 +101,18 @@ static void json_views(jtext *j, const view *v, size_t n)
         ju(j, v[i].count);
         js(j, v[i].vec3 ? ",\"type\":\"VEC3\"" : ",\"type\":\"SCALAR\"");
         if (v[i].minmax) {
+            /* 17 digits: every double, and so every float, reads back
+             * exactly, which min and max need (validators compare them
+             * with the data bit for bit) */
             double lo[3], hi[3];
             for (int k = 0; k < 3; ++k) {
                 lo[k] = v[i].min[k];
                 hi[k] = v[i].max[k];
             }
             js(j, ",\"min\":");
-            jvec(j, lo);
+            jvec(j, lo, 17);
             js(j, ",\"max\":");
-            jvec(j, hi);
+            jvec(j, hi, 17);
         }
         js(j, "}");
     }
@@ -441,7 +442,7 @@ static int sort_by_label(const mdc__alloc *al, const uint32_t *labels, size_t n,
     return 1;
 }
 
-static void json_group_node(jtext *j, const group *g, size_t gi, int labelled)
+static void json_group_node(jtext *j, const group *g, size_t gi, int labelled, int precision)
 {
     unsigned char rgb[3];
     mdc__label_color(labelled ? g->label : MDC_MESH_NONE, rgb);
@@ -468,11 +469,11 @@ static void json_group_node(jtext *j, const group *g, size_t gi, int labelled)
     js(j, ",\"vertices\":");
     ju(j, g->nv);
     js(j, ",\"area\":");
-    jd(j, g->area);
+    jdp(j, g->area, precision);
     js(j, ",\"bbox_min\":");
-    jvec(j, g->lo);
+    jvec(j, g->lo, precision);
     js(j, ",\"bbox_max\":");
-    jvec(j, g->hi);
+    jvec(j, g->hi, precision);
     json_rgb(j, rgb);
     js(j, "}}");
 }
@@ -579,7 +580,7 @@ mdc_status mdc__write_gltf(const mdc_mesh *m, mdc_format format, const uint32_t 
         ju(&j, mj.ng);
     }
     js(&j, "}}");
-    for (size_t gi = 0; gi < mj.ng; ++gi) json_group_node(&j, &mj.g[gi], gi, labelled);
+    for (size_t gi = 0; gi < mj.ng; ++gi) json_group_node(&j, &mj.g[gi], gi, labelled, w->precision);
     js(&j, "]");
     if (mj.ng) {
         js(&j, ",\"meshes\":[");
