@@ -14,6 +14,7 @@
 #include <errno.h>
 #include <float.h>
 #include <math.h>
+#include <stdarg.h>
 #include <string.h>
 
 /* ---- format names ---------------------------------------------------------- */
@@ -141,9 +142,9 @@ mdc_format mdc__sniff(const unsigned char *d, size_t n, uint64_t total)
     for (;;) {
         while (b < e && (mdc__is_blank((unsigned char)*b) || *b == '\n')) ++b;
         if (b < e && *b == '#') {
-            const char *nl = memchr(b, '\n', (size_t)(e - b));
-            if (!nl) return MDC_FORMAT_AUTO;
-            b = nl + 1;
+            /* to the line end, LF or a classic Mac CR */
+            while (b < e && *b != '\n' && *b != '\r') ++b;
+            if (b == e) return MDC_FORMAT_AUTO;
             continue;
         }
         break;
@@ -195,6 +196,12 @@ void mdc__in_release(mdc__in *in)
     in->cap = 0;
 }
 
+static void cr_to_lf(unsigned char *p, size_t n)
+{
+    unsigned char *e = p + n;
+    while ((p = (unsigned char *)memchr(p, '\r', (size_t)(e - p))) != NULL) *p++ = '\n';
+}
+
 mdc_status mdc__in_fill(mdc__in *in, size_t want)
 {
     size_t have = (size_t)(in->end - in->p);
@@ -220,11 +227,21 @@ mdc_status mdc__in_fill(mdc__in *in, size_t want)
     in->end = in->buf + have;
     /* each read fills the whole free part of the window: few, large reads */
     while (have < want && !in->eof) {
-        size_t got = fread(in->buf + have, 1, in->cap - have, in->f);
-        if (got == 0) {
-            if (ferror(in->f)) return MDC_ERROR_IO;
-            in->eof = 1;
+        size_t got;
+        if (in->f) {
+            got = fread(in->buf + have, 1, in->cap - have, in->f);
+            if (got == 0) {
+                if (ferror(in->f)) return MDC_ERROR_IO;
+                in->eof = 1;
+            }
+        } else {
+            got = (size_t)(in->src_end - in->src);
+            if (got > in->cap - have) got = in->cap - have;
+            memcpy(in->buf + have, in->src, got);
+            in->src += got;
+            if (in->src == in->src_end) in->eof = 1;
         }
+        if (in->cr) cr_to_lf(in->buf + have, got);
         have += got;
         in->end = in->buf + have;
     }
@@ -233,21 +250,104 @@ mdc_status mdc__in_fill(mdc__in *in, size_t want)
 
 mdc_status mdc__in_lines(mdc__in *in, size_t max_line, const char **b, const char **e)
 {
+    return mdc__in_lines_ex(in, max_line, 0, 0, b, e, NULL);
+}
+
+/* 1 when the line that ends with the '\n' at q[-1] ends in a backslash
+ * (blanks may follow it), not looking before p. */
+static int continued(const unsigned char *p, const unsigned char *q)
+{
+    --q;
+    while (q > p && mdc__is_blank(q[-1])) --q;
+    return q > p && q[-1] == '\\';
+}
+
+static int is_comment_line(const mdc__in *in, const unsigned char *p, const unsigned char *e,
+                           char comment)
+{
+    if (mdc__in_offset(in, p) == 0 && e - p >= 3 && memcmp(p, "\xEF\xBB\xBF", 3) == 0) p += 3;
+    while (p < e && mdc__is_blank(*p)) ++p;
+    return p < e && *p == (unsigned char)comment;
+}
+
+/* Skips the comment line at in->p, through its '\n', reading as far as it
+ * goes and keeping none of it. */
+static mdc_status skip_line(mdc__in *in)
+{
+    for (;;) {
+        const unsigned char *nl = (const unsigned char *)memchr(in->p, '\n', (size_t)(in->end - in->p));
+        mdc_status st;
+        if (nl) {
+            in->p = nl + 1;
+            return MDC_OK;
+        }
+        in->p = in->end;
+        if (in->eof) return MDC_OK;
+        st = mdc__in_fill(in, 1);
+        if (st != MDC_OK) return st;
+    }
+}
+
+mdc_status mdc__in_lines_ex(mdc__in *in, size_t max_line, char comment, int join,
+                            const char **b, const char **e, uint64_t *skipped)
+{
     for (;;) {
         const unsigned char *q = in->end;
         size_t have;
         mdc_status st;
         while (q > in->p && q[-1] != '\n') --q;
+        /* a continued line and its continuation stay in one block */
+        while (join && q > in->p && continued(in->p, q)) {
+            --q;
+            while (q > in->p && q[-1] != '\n') --q;
+        }
         if (q > in->p || in->eof) {
             *b = (const char *)in->p;
             *e = (const char *)(q > in->p ? q : in->end);
             return MDC_OK;
         }
         have = (size_t)(in->end - in->p);
-        if (have > max_line) return MDC_ERROR_LIMIT_EXCEEDED;
+        if (have > max_line) {
+            if (!comment || !is_comment_line(in, in->p, in->end, comment))
+                return MDC_ERROR_LIMIT_EXCEEDED;
+            st = skip_line(in);
+            if (st != MDC_OK) return st;
+            if (skipped) ++*skipped;
+            continue;
+        }
         st = mdc__in_fill(in, have + 1);
         if (st != MDC_OK) return st;
     }
+}
+
+mdc_status mdc__in_text_begin(mdc__in *in)
+{
+    const unsigned char *nl, *cr;
+    mdc_status st = mdc__in_fill(in, 4096);
+    if (st != MDC_OK) return st;
+    nl = (const unsigned char *)memchr(in->p, '\n', (size_t)(in->end - in->p));
+    cr = (const unsigned char *)memchr(in->p, '\r', (size_t)((nl ? nl : in->end) - in->p));
+    /* a '\r' at the end of the window may be the first half of "\r\n" */
+    if (!cr || (cr + 1 == in->end ? !in->eof : cr[1] == '\n')) return MDC_OK;
+    in->cr = 1;
+    if (in->f || in->buf) {
+        /* file input: the window is ours to change */
+        cr_to_lf(in->buf + (in->p - in->buf), (size_t)(in->end - in->p));
+        return MDC_OK;
+    }
+    in->base_off = mdc__in_offset(in, in->p);
+    in->src = in->p;
+    in->src_end = in->end;
+    in->base = in->p = in->end = no_bytes;
+    in->eof = in->src == in->src_end;
+    return MDC_OK;
+}
+
+void mdc__in_text_end(mdc__in *in)
+{
+    if (!in->src) return;
+    mdc__in_release(in);
+    in->base = in->p = in->end = no_bytes;
 }
 
 mdc_status mdc__in_fail(const mdc__in *in, mdc_status st, uint64_t line, size_t max_line,
@@ -281,7 +381,7 @@ int mdc__liner_next(mdc__liner *lr, const char **ls, const char **le, mdc_status
     lr->tp = lr->te = NULL;
     if (lr->b == lr->e) {
         if (lr->b) lr->in->p = (const unsigned char *)lr->b;
-        *st = mdc__in_lines(lr->in, lr->max_line, &lr->b, &lr->e);
+        *st = mdc__in_lines_ex(lr->in, lr->max_line, lr->comment, 0, &lr->b, &lr->e, &lr->line);
         if (*st != MDC_OK) return -1;
         if (lr->b == lr->e) return 0;
         if (mdc__in_offset(lr->in, lr->b) == 0 && lr->e - lr->b >= 3 &&
@@ -294,7 +394,9 @@ int mdc__liner_next(mdc__liner *lr, const char **ls, const char **le, mdc_status
     lr->b = nl ? nl + 1 : lr->e;
     /* counted only once it is read: callers report line + 1 for a line
      * that fails, whether it is too long or could not be read */
-    if ((size_t)(end - s) > lr->max_line) {
+    if ((size_t)(end - s) > lr->max_line &&
+        !(lr->comment && is_comment_line(lr->in, (const unsigned char *)s, (const unsigned char *)end,
+                                         lr->comment))) {
         *st = MDC_ERROR_LIMIT_EXCEEDED;
         return -1;
     }
@@ -741,6 +843,16 @@ size_t mdc__format_double(char *out, double v, int prec)
 
 /* ---- soup -------------------------------------------------------------------- */
 
+void mdc__soup_warn(mdc__soup *s, uint64_t line, const char *fmt, ...)
+{
+    va_list ap;
+    if (s->warn[0]) return;
+    va_start(ap, fmt);
+    if (vsnprintf(s->warn, sizeof s->warn, fmt, ap) < 0) snprintf(s->warn, sizeof s->warn, "warning");
+    va_end(ap);
+    s->warn_line = line;
+}
+
 void mdc__soup_free(const mdc__alloc *al, mdc__soup *s)
 {
     mdc__free(al, s->pos);
@@ -937,6 +1049,7 @@ mdc_status mdc__read_file_soup(const mdc__alloc *al, const mdc_mesh_params *para
 static mdc_status build(const mdc__alloc *al, const mdc_mesh_params *params, mdc__soup *s,
                         mdc_mesh **out, mdc_diag *diag)
 {
+    mdc_status st;
     mdc__free(al, s->labels);
     s->labels = NULL;
     if (s->nf == 0) {
@@ -944,7 +1057,11 @@ static mdc_status build(const mdc__alloc *al, const mdc_mesh_params *params, mdc
         return mdc__fail_simple(diag, MDC_ERROR_EMPTY_MESH, "the file has no faces");
     }
     mdc__soup_shrink(al, s);
-    return mdc__mesh_build(al, params, s->pos, s->nv, s->tri, s->nf, s->format, out, diag);
+    st = mdc__mesh_build(al, params, s->pos, s->nv, s->tri, s->nf, s->format, out, diag);
+    /* the build cleared diag on success: the reader's warning goes in now */
+    if (st == MDC_OK && s->warn[0])
+        mdc__fail(diag, MDC_OK, s->warn_line, MDC_DIAG_NONE, MDC_DIAG_NONE, "%s", s->warn);
+    return st;
 }
 
 mdc_status mdc_mesh_read_file(const char *path, mdc_format format, const mdc_mesh_params *params,

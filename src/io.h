@@ -30,6 +30,11 @@ typedef struct mdc__in {
     unsigned char *buf;        /* file input: the window's storage */
     size_t cap;
     int eof;                   /* nothing lies beyond end */
+    /* Classic Mac text (mdc__in_text_begin): every '\r' enters the window
+     * as '\n'. A memory source is then copied through a window as a file
+     * is, from [src, src_end). */
+    int cr;
+    const unsigned char *src, *src_end;
 } mdc__in;
 
 /* The window of file input: big enough that reads are few, small beside
@@ -53,6 +58,25 @@ mdc_status mdc__in_fill(mdc__in *in, size_t want);
  * bytes (without its '\n') gives MDC_ERROR_LIMIT_EXCEEDED; the caller
  * advances p past what it consumed. */
 mdc_status mdc__in_lines(mdc__in *in, size_t max_line, const char **b, const char **e);
+
+/* As mdc__in_lines, with two options of text formats. `comment` (0 for
+ * none): a line whose first byte that is not a blank (or a BOM at offset
+ * 0) is `comment` is a comment line, and one longer than max_line is
+ * skipped instead of refused, however long; *skipped counts the lines so
+ * skipped (it may be NULL when comment is 0). `join`: a line ending in a
+ * backslash (blanks may follow it) continues on the next line, so a block
+ * never ends between the two. */
+mdc_status mdc__in_lines_ex(mdc__in *in, size_t max_line, char comment, int join,
+                            const char **b, const char **e, uint64_t *skipped);
+
+/* Text readers call this before the first line: when the first line end
+ * of the input is a lone '\r' (classic Mac OS), every '\r' reads as '\n'
+ * from here on (a "\r\n" later in such a file gives an empty line more).
+ * mdc__in_text_end frees what the switch allocated; call it on every way
+ * out once begin has returned. MDC_OK, MDC_ERROR_IO or
+ * MDC_ERROR_OUT_OF_MEMORY. */
+mdc_status mdc__in_text_begin(mdc__in *in);
+void mdc__in_text_end(mdc__in *in);
 
 /* Reports a status that mdc__in_fill or mdc__in_lines returned: at `line`
  * of a text, or (line MDC_DIAG_NONE) at the offset the window reached. */
@@ -79,6 +103,8 @@ typedef struct mdc__liner {
     const char *b, *e; /* rest of the current block */
     uint64_t line;     /* 1-based number of the line last returned */
     size_t max_line;
+    char comment;        /* 0, or the comment character: comment lines are
+                          * exempt from max_line (mdc__in_lines_ex) */
     const char *tp, *te; /* tokens: rest of the current line */
 } mdc__liner;
 
@@ -199,7 +225,14 @@ typedef struct mdc__soup {
     uint32_t *labels;
     mdc_format format; /* what was actually read (PLY and STL encodings) */
     unsigned char hinted_v, hinted_f; /* the last growth followed a hint */
+    /* A warning of a read that succeeded (empty: none), which
+     * mdc_mesh_read_file and _memory put in diag with status MDC_OK. */
+    uint64_t warn_line;
+    char warn[MDC_DIAG_MESSAGE_SIZE];
 } mdc__soup;
+
+/* Sets the soup's warning (the first one given is kept). */
+void mdc__soup_warn(mdc__soup *s, uint64_t line, const char *fmt, ...) MDC__PRINTF(3, 4);
 
 void mdc__soup_free(const mdc__alloc *al, mdc__soup *s);
 /* Room for `need` vertices (triangles) in all. `hint` is an estimate of

@@ -43,6 +43,21 @@ static int at_eol(const char *p, const char *e) { return p == e || *p == '\n' ||
 
 static int is_alpha(int c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
 
+/* A backslash that ends a line (blanks may follow it) continues the
+ * statement on the next line, as the OBJ format defines. Returns where the
+ * statement goes on, or NULL when p is not such a backslash. The block
+ * never ends between the two lines (mdc__in_lines_ex joins them). */
+static const char *obj_continued(obj *o, const char *p, const char *e)
+{
+    const char *q;
+    if (p >= e || *p != '\\') return NULL;
+    q = mdc__skip_blanks(p + 1, e);
+    if (q == e) return q; /* the last line of the input */
+    if (*q != '\n') return NULL;
+    o->line++;
+    return q + 1;
+}
+
 /* An estimate of the triangles still to come, so that the last growth of
  * the triangle array lands near the final count instead of up to 1.5x. */
 static size_t tri_hint(const obj *o, const char *at)
@@ -126,7 +141,7 @@ static mdc_status obj_vertex(obj *o, const char **pp, const char *e)
                         "more vertices than max_vertices (%llu)",
                         (unsigned long long)o->pr->max_vertices);
     dst = s->pos + 3 * s->nv;
-    for (int k = 0;; ++k) {
+    for (int k = 0;;) {
         const char *t;
         double x;
         mdc__num r;
@@ -139,17 +154,25 @@ static mdc_status obj_vertex(obj *o, const char **pp, const char *e)
         }
         t = p;
         r = mdc__parse_double(&p, e, &x);
-        if (r == MDC__NUM_OK && !at_eol(p, e) && !mdc__is_blank((unsigned char)*p)) r = MDC__NUM_SYNTAX;
-        if (r != MDC__NUM_OK)
+        if (r == MDC__NUM_OK && !at_eol(p, e) && !mdc__is_blank((unsigned char)*p) && *p != '\\')
+            r = MDC__NUM_SYNTAX;
+        if (r != MDC__NUM_OK) {
+            const char *next = r == MDC__NUM_SYNTAX ? obj_continued(o, t, e) : NULL;
+            if (next) {
+                p = next;
+                continue;
+            }
             return obj_fail(o, mdc__num_status(r), MDC_DIAG_NONE,
                             r == MDC__NUM_SYNTAX ? "%s is not a number" : "%s is not a finite number",
                             mdc__quote(q, t, mdc__token_end(t, e)));
+        }
         if (k < 3) {
             dst[k] = x;
         } else if (++extra > 4) {
             /* w, or a colour: more than that is not a vertex statement */
             return obj_fail(o, MDC_ERROR_PARSE, MDC_DIAG_NONE, "a vertex line has more than 7 values");
         }
+        ++k;
     }
     s->nv++;
     *pp = p;
@@ -187,7 +210,7 @@ static mdc_status obj_corner(obj *o, const char **pp, const char *e, uint32_t *v
             goto bad; /* "7/" */
         }
     }
-    if (!at_eol(p, e) && !mdc__is_blank((unsigned char)*p)) goto bad;
+    if (!at_eol(p, e) && !mdc__is_blank((unsigned char)*p) && *p != '\\') goto bad;
     *pp = p;
     return MDC_OK;
 bad:
@@ -220,6 +243,11 @@ static mdc_status obj_face(obj *o, const char **pp, const char *e, const char *l
             if (p > t && v >= 1 && v <= s->nv && (at_eol(p, e) || mdc__is_blank((unsigned char)*p))) {
                 c = (uint32_t)(v - 1);
             } else {
+                const char *next = obj_continued(o, t, e);
+                if (next) {
+                    p = next;
+                    continue;
+                }
                 p = t;
                 st = obj_corner(o, &p, e, &c);
                 if (st != MDC_OK) return st;
@@ -292,6 +320,26 @@ static const char *line_end(const char *p, const char *e)
     return nl ? nl : e;
 }
 
+/* The end of a statement that is skipped: its line, and the lines that
+ * continue it (a backslash before a '#' does not count). */
+static const char *statement_end(obj *o, const char *p, const char *e)
+{
+    for (;;) {
+        const char *nl = line_end(p, e), *q = nl;
+        while (q > p && mdc__is_blank((unsigned char)q[-1])) --q;
+        if (nl == e || q == p || q[-1] != '\\' || memchr(p, '#', (size_t)(q - p))) return nl;
+        o->line++;
+        p = nl + 1;
+    }
+}
+
+/* 1 when the line at p holds only a comment (after blanks). */
+static int comment_line(const char *p, const char *e)
+{
+    p = mdc__skip_blanks(p, e);
+    return p < e && *p == '#';
+}
+
 static mdc_status obj_block(obj *o, const char *p, const char *e)
 {
     while (p < e) {
@@ -336,11 +384,12 @@ static mdc_status obj_block(obj *o, const char *p, const char *e)
                     return obj_fail(o, MDC_ERROR_PARSE, MDC_DIAG_NONE, "%s is not an OBJ statement",
                                     mdc__quote(q, k, mdc__token_end(k, e)));
             }
-            p = line_end(p, e);
+            p = statement_end(o, p, e);
         }
         if (st != MDC_OK) return st;
         if (p < e && *p == '#') p = line_end(p, e);
-        if ((size_t)(p - ls) > o->pr->max_line_length)
+        /* a comment carries no data: only the lines that do are limited */
+        if ((size_t)(p - ls) > o->pr->max_line_length && !comment_line(ls, p))
             return obj_fail(o, MDC_ERROR_LIMIT_EXCEEDED, MDC_DIAG_NONE,
                             "line is longer than max_line_length (%u bytes)",
                             (unsigned)o->pr->max_line_length);
@@ -362,9 +411,11 @@ mdc_status mdc__read_obj_in(const mdc__alloc *al, const mdc_mesh_params *params,
     o.diag = diag;
     o.label = MDC_MESH_NONE;
     out->format = MDC_FORMAT_OBJ;
-    for (;;) {
+    st = mdc__in_text_begin(in);
+    if (st != MDC_OK) mdc__in_fail(in, st, 1, params->max_line_length, diag);
+    while (st == MDC_OK) {
         const char *b, *e;
-        st = mdc__in_lines(in, params->max_line_length, &b, &e);
+        st = mdc__in_lines_ex(in, params->max_line_length, '#', 1, &b, &e, &o.line);
         if (st != MDC_OK) {
             mdc__in_fail(in, st, o.line + 1, params->max_line_length, diag);
             break;
@@ -386,6 +437,7 @@ mdc_status mdc__read_obj_in(const mdc__alloc *al, const mdc_mesh_params *params,
                               (unsigned long long)o.max_ref[k], (unsigned long long)have[k]);
             }
     }
+    mdc__in_text_end(in);
     if (st != MDC_OK) mdc__soup_free(al, out);
     return st;
 }

@@ -4,7 +4,11 @@
  *
  * Based on: "OFF files", Geomview manual, section 4.2.7 (OOGL file
  * formats). Records are read a line each, which is what every writer does
- * and what keeps the variable number of colour values unambiguous. */
+ * and what keeps the variable number of colour values unambiguous. A file
+ * whose counts line goes on with more values is read as the stream of
+ * tokens the format also allows (all of it on one line, say): a vertex is
+ * then exactly the values its keyword names, a face its count and
+ * indices. */
 #include "io.h"
 
 #include <stdarg.h>
@@ -78,14 +82,126 @@ static int off_uint(const char **p, const char *e, uint64_t *v)
     return 1;
 }
 
+/* Next token of the stream, crossing lines: 1, 0 at the end, or -1 with
+ * the diagnostic filled. */
+static int off_token(off *o, const char **tb, const char **te, mdc_status *st)
+{
+    int r = mdc__liner_token(&o->lr, '#', tb, te, st);
+    if (r < 0) mdc__in_fail(o->lr.in, *st, o->lr.line + 1, o->lr.max_line, o->diag);
+    return r;
+}
+
+/* The records as one stream of tokens, from where the counts ended: each
+ * vertex takes 3 + `extra` numbers, each face its count and indices. */
+static mdc_status off_stream(const mdc__alloc *al, const mdc_mesh_params *pr, off *o,
+                             mdc__soup *s, uint64_t nv, uint64_t nf, int extra)
+{
+    const char *tb, *te, *p;
+    mdc_status st = MDC_OK;
+    char q[104];
+    int r;
+    for (uint64_t i = 0; i < nv; ++i) {
+        double *dst = s->pos + 3 * i;
+        for (int k = 0; k < 3 + extra; ++k) {
+            double x;
+            mdc__num n;
+            r = off_token(o, &tb, &te, &st);
+            if (r < 0) return st;
+            if (r == 0)
+                return off_fail(o, MDC_ERROR_TRUNCATED, MDC_DIAG_NONE,
+                                "the file ends after %llu of %llu vertices", (unsigned long long)i,
+                                (unsigned long long)nv);
+            p = tb;
+            n = mdc__parse_double(&p, te, &x);
+            if (n == MDC__NUM_OK && p != te) n = MDC__NUM_SYNTAX;
+            if (n != MDC__NUM_OK)
+                return off_fail(o, mdc__num_status(n), MDC_DIAG_NONE, "%s %s of vertex %llu is not %s number",
+                                k < 3 ? "coordinate" : "vertex value", mdc__quote(q, tb, te),
+                                (unsigned long long)i, n == MDC__NUM_SYNTAX ? "a" : "a finite");
+            if (k < 3) dst[k] = x;
+        }
+        s->nv++;
+    }
+    for (uint64_t i = 0; i < nf; ++i) {
+        uint64_t n;
+        uint32_t a = 0, b = 0;
+        r = off_token(o, &tb, &te, &st);
+        if (r < 0) return st;
+        if (r == 0)
+            return off_fail(o, MDC_ERROR_TRUNCATED, MDC_DIAG_NONE, "the file ends after %llu of %llu faces",
+                            (unsigned long long)i, (unsigned long long)nf);
+        p = tb;
+        if (*p == '-' || mdc__parse_uint64(&p, te, &n) != MDC__NUM_OK || p != te)
+            return off_fail(o, MDC_ERROR_PARSE, s->nf, "expected a face's vertex count, found %s",
+                            mdc__quote(q, tb, te));
+        if (n < 3)
+            return off_fail(o, MDC_ERROR_PARSE, s->nf, "a face needs at least 3 vertices; this one has %llu",
+                            (unsigned long long)n);
+        if (n > pr->max_polygon_vertices)
+            return off_fail(o, MDC_ERROR_LIMIT_EXCEEDED, s->nf,
+                            "a face has %llu vertices, more than max_polygon_vertices (%u)",
+                            (unsigned long long)n, (unsigned)pr->max_polygon_vertices);
+        if ((uint64_t)s->nf + (n - 2) > pr->max_faces)
+            return off_fail(o, MDC_ERROR_LIMIT_EXCEEDED, MDC_DIAG_NONE, "more triangles than max_faces (%llu)",
+                            (unsigned long long)pr->max_faces);
+        {
+            /* room for the triangles the bytes left can hold, not for
+             * what the count claims */
+            const uint64_t at = mdc__in_offset(o->lr.in, te);
+            const uint64_t left = at < o->lr.in->total ? o->lr.in->total - at : 0;
+            const uint64_t fit = (left + 1) / 2, m = n < fit ? n : fit;
+            const size_t more = m > 2 ? (size_t)(m - 2) : 0;
+            if (!mdc__soup_grow_f(al, s, s->nf + more, s->nf + more + (size_t)(nf - i - 1)))
+                return off_fail(o, MDC_ERROR_OUT_OF_MEMORY, MDC_DIAG_NONE, "out of memory for faces");
+        }
+        for (uint64_t k = 0; k < n; ++k) {
+            int64_t v = -1;
+            mdc__num nr;
+            r = off_token(o, &tb, &te, &st);
+            if (r < 0) return st;
+            if (r == 0)
+                return off_fail(o, MDC_ERROR_TRUNCATED, s->nf, "the file ends inside face %llu of %llu",
+                                (unsigned long long)i, (unsigned long long)nf);
+            p = tb;
+            nr = mdc__parse_int64(&p, te, &v);
+            if (nr == MDC__NUM_SYNTAX || p != te)
+                return off_fail(o, MDC_ERROR_PARSE, s->nf, "vertex index %s is not an integer",
+                                mdc__quote(q, tb, te));
+            if (nr != MDC__NUM_OK || v < 0 || (uint64_t)v >= nv)
+                return off_fail(o, MDC_ERROR_INDEX_OUT_OF_RANGE, s->nf,
+                                "vertex index %s is out of range: the file has %llu vertices",
+                                mdc__quote(q, tb, te), (unsigned long long)nv);
+            if (k == 0) {
+                a = (uint32_t)v;
+            } else if (k == 1) {
+                b = (uint32_t)v;
+            } else {
+                uint32_t *tr = s->tri + 3 * s->nf++;
+                tr[0] = a;
+                tr[1] = b;
+                tr[2] = (uint32_t)v;
+                b = (uint32_t)v;
+            }
+        }
+    }
+    r = off_token(o, &tb, &te, &st);
+    if (r < 0) return st;
+    if (r > 0)
+        return off_fail(o, MDC_ERROR_PARSE, MDC_DIAG_NONE,
+                        "unexpected %s after the %llu faces the counts declare (a file of one "
+                        "stream of values has no face colours)",
+                        mdc__quote(q, tb, te), (unsigned long long)nf);
+    return MDC_OK;
+}
+
 static mdc_status off_read(const mdc__alloc *al, const mdc_mesh_params *pr, off *o,
                            mdc__soup *s)
 {
     const char *ls, *le, *p, *t;
     mdc_status st = MDC_OK;
-    uint64_t nv, nf, ne, need;
+    uint64_t nv, nf, ne, need, left;
     char q[104];
-    int r;
+    int r, extra = 0, stream = 0;
 
     /* keyword, then the counts on its line or on the next one */
     r = off_line(o, &ls, &le, &st);
@@ -100,6 +216,9 @@ static mdc_status off_read(const mdc__alloc *al, const mdc_mesh_params *pr, off 
             if (*k == '4' || *k == 'n')
                 return off_fail(o, MDC_ERROR_UNSUPPORTED, MDC_DIAG_NONE,
                                 "%s: only 3-dimensional OFF is supported", mdc__quote(q, p, t));
+        /* what each vertex holds beyond x y z, for a stream of values:
+         * texture coordinates (ST), a colour RGBA (C), a normal (N) */
+        for (const char *k = p; k < t - 3; ++k) extra += *k == 'S' ? 2 : *k == 'C' ? 4 : *k == 'N' ? 3 : 0;
         p = mdc__skip_blanks(t, le);
         t = mdc__token_end(p, le);
         if (mdc__token_is(p, t, "binary"))
@@ -119,10 +238,12 @@ static mdc_status off_read(const mdc__alloc *al, const mdc_mesh_params *pr, off 
     }
     ne = 0;
     if (!off_uint(&p, le, &nv) || !off_uint(&p, le, &nf) ||
-        (mdc__skip_blanks(p, le) < le && !off_uint(&p, le, &ne)) || mdc__skip_blanks(p, le) < le)
+        (mdc__skip_blanks(p, le) < le && !off_uint(&p, le, &ne)))
         return off_fail(o, MDC_ERROR_PARSE, MDC_DIAG_NONE,
                         "expected the counts \"vertices faces edges\", found %s",
                         mdc__quote(q, ls, le));
+    /* the records follow on the counts line: a stream of values */
+    stream = mdc__skip_blanks(p, le) < le;
     if (nv > pr->max_vertices)
         return off_fail(o, MDC_ERROR_LIMIT_EXCEEDED, MDC_DIAG_NONE,
                         "%llu vertices exceed max_vertices (%llu)", (unsigned long long)nv,
@@ -135,15 +256,26 @@ static mdc_status off_read(const mdc__alloc *al, const mdc_mesh_params *pr, off 
      * the last line may lack its newline */
     need = nv * 6 + nf * 8;
     if (need > 0) --need;
-    if (need > mdc__liner_remaining(&o->lr))
+    left = mdc__liner_remaining(&o->lr);
+    if (stream) {
+        /* a separator before the first record */
+        const uint64_t at = mdc__in_offset(o->lr.in, p);
+        left = at < o->lr.in->total ? o->lr.in->total - at - 1 : 0;
+    }
+    if (need > left)
         return off_fail(o, MDC_ERROR_TRUNCATED, MDC_DIAG_NONE,
                         "the counts declare %llu vertices and %llu faces (at least %llu bytes) "
                         "but %llu bytes follow",
                         (unsigned long long)nv, (unsigned long long)nf, (unsigned long long)need,
-                        (unsigned long long)mdc__liner_remaining(&o->lr));
+                        (unsigned long long)left);
     if (!mdc__soup_grow_v(al, s, (size_t)nv, (size_t)nv) ||
         (nf && !mdc__soup_grow_f(al, s, (size_t)nf, (size_t)nf)))
         return off_fail(o, MDC_ERROR_OUT_OF_MEMORY, MDC_DIAG_NONE, "out of memory for the mesh");
+    if (stream) {
+        o->lr.tp = p;
+        o->lr.te = le;
+        return off_stream(al, pr, o, s, nv, nf, extra);
+    }
 
     for (uint64_t i = 0; i < nv; ++i) {
         double *dst = s->pos + 3 * i;
@@ -258,9 +390,15 @@ mdc_status mdc__read_off_in(const mdc__alloc *al, const mdc_mesh_params *params,
     mdc_status st;
     memset(&o, 0, sizeof o);
     mdc__liner_init(&o.lr, in, params->max_line_length);
+    o.lr.comment = '#';
     o.diag = diag;
     out->format = MDC_FORMAT_OFF;
-    st = off_read(al, params, &o, out);
+    st = mdc__in_text_begin(in);
+    if (st != MDC_OK)
+        mdc__in_fail(in, st, 1, params->max_line_length, diag);
+    else
+        st = off_read(al, params, &o, out);
+    mdc__in_text_end(in);
     if (st != MDC_OK) mdc__soup_free(al, out);
     return st;
 }

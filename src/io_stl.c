@@ -200,10 +200,12 @@ static mdc_status stl_facet(stl *S)
         if (!mdc__token_is(S->tb, S->te, "vertex"))
             return stl_fail(S, MDC_ERROR_PARSE, "expected 'vertex' or 'endloop', found %s",
                             mdc__quote(q, S->tb, S->te));
-        if (++k > S->pr->max_polygon_vertices)
-            return stl_fail(S, MDC_ERROR_LIMIT_EXCEEDED,
-                            "a facet has more than max_polygon_vertices (%u) vertices",
-                            (unsigned)S->pr->max_polygon_vertices);
+        /* the format defines a facet as a triangle: a fourth vertex is
+         * malformed, whatever a fan of it would give */
+        if (++k > 3)
+            return stl_fail(S, MDC_ERROR_PARSE,
+                            "a facet loop has a fourth vertex: an STL facet is a triangle "
+                            "(write polygons to OBJ, OFF or PLY)");
         if ((uint64_t)s->nv >= S->pr->max_vertices)
             return stl_fail(S, MDC_ERROR_LIMIT_EXCEEDED, "more vertices than max_vertices (%llu)",
                             (unsigned long long)S->pr->max_vertices);
@@ -214,17 +216,17 @@ static mdc_status stl_facet(stl *S)
         s->nv++;
     }
     if (k < 3)
-        return stl_fail(S, MDC_ERROR_PARSE, "a facet needs at least 3 vertices; this one has %zu", k);
-    if ((uint64_t)s->nf + (k - 2) > S->pr->max_faces)
+        return stl_fail(S, MDC_ERROR_PARSE, "a facet needs 3 vertices; this one has %zu", k);
+    if ((uint64_t)s->nf + 1 > S->pr->max_faces)
         return stl_fail(S, MDC_ERROR_LIMIT_EXCEEDED, "more triangles than max_faces (%llu)",
                         (unsigned long long)S->pr->max_faces);
-    if (!mdc__soup_grow_f(S->al, s, s->nf + (k - 2), vert_hint(S) / 3))
+    if (!mdc__soup_grow_f(S->al, s, s->nf + 1, vert_hint(S) / 3))
         return stl_fail(S, MDC_ERROR_OUT_OF_MEMORY, "out of memory for faces");
-    for (size_t i = 1; i + 1 < k; ++i) {
+    {
         uint32_t *t = s->tri + 3 * s->nf++;
         t[0] = (uint32_t)base;
-        t[1] = (uint32_t)(base + i);
-        t[2] = (uint32_t)(base + i + 1);
+        t[1] = (uint32_t)(base + 1);
+        t[2] = (uint32_t)(base + 2);
     }
     return stl_expect(S, "endfacet");
 }
@@ -248,7 +250,16 @@ static mdc_status stl_ascii(const mdc__alloc *al, const mdc_mesh_params *pr, mdc
     for (;;) {
         st = stl_next(&S);
         if (st != MDC_OK) return st;
-        if (!S.tb) return stl_fail(&S, MDC_ERROR_TRUNCATED, "the file ends before 'endsolid'");
+        if (!S.tb) {
+            /* A file cut right after a whole facet: other readers take
+             * the facets, and so do we, with a warning. A cut inside a
+             * facet is still an error (stl_facet). */
+            if (s->nf == 0) return stl_fail(&S, MDC_ERROR_TRUNCATED, "the file ends before 'endsolid'");
+            mdc__soup_warn(s, S.lr.line,
+                           "the file ends without 'endsolid'; the %zu whole facets before the end were read",
+                           s->nf);
+            return MDC_OK;
+        }
         if (mdc__token_is(S.tb, S.te, "facet")) {
             st = stl_facet(&S);
             if (st != MDC_OK) return st;
@@ -283,8 +294,16 @@ mdc_status mdc__read_stl_in(const mdc__alloc *al, const mdc_mesh_params *params,
                      : MDC_FORMAT_STL_BINARY;
     }
     out->format = format;
-    st = format == MDC_FORMAT_STL_ASCII ? stl_ascii(al, params, in, out, diag)
-                                        : stl_binary(al, params, in, out, diag);
+    if (format == MDC_FORMAT_STL_ASCII) {
+        st = mdc__in_text_begin(in);
+        if (st != MDC_OK)
+            mdc__in_fail(in, st, 1, params->max_line_length, diag);
+        else
+            st = stl_ascii(al, params, in, out, diag);
+        mdc__in_text_end(in);
+    } else {
+        st = stl_binary(al, params, in, out, diag);
+    }
     if (st != MDC_OK) mdc__soup_free(al, out);
     return st;
 }

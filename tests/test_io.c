@@ -347,30 +347,38 @@ typedef struct good_case {
     mdc_format format;
     size_t in_v, in_f, v, f;
     int closed; /* expect one closed part */
+    int warns;  /* expect a warning in diag (status MDC_OK) */
 } good_case;
 
 static const good_case goods[] = {
-    {"good/cube.obj", MDC_FORMAT_OBJ, 8, 12, 8, 12, 1},
-    {"good/quads_relative.obj", MDC_FORMAT_OBJ, 8, 12, 8, 12, 1},
-    {"good/hexagon.obj", MDC_FORMAT_OBJ, 6, 4, 6, 4, 0},
-    {"good/bom_crlf_no_newline.obj", MDC_FORMAT_OBJ, 4, 4, 4, 4, 1},
-    {"good/faces_first.obj", MDC_FORMAT_OBJ, 4, 2, 4, 2, 0},
+    {"good/cube.obj", MDC_FORMAT_OBJ, 8, 12, 8, 12, 1, 0},
+    {"good/quads_relative.obj", MDC_FORMAT_OBJ, 8, 12, 8, 12, 1, 0},
+    {"good/hexagon.obj", MDC_FORMAT_OBJ, 6, 4, 6, 4, 0, 0},
+    {"good/bom_crlf_no_newline.obj", MDC_FORMAT_OBJ, 4, 4, 4, 4, 1, 0},
+    {"good/faces_first.obj", MDC_FORMAT_OBJ, 4, 2, 4, 2, 0, 0},
     /* coordinates from 1e-310 to 1e19: relative to that box, the cleanup
      * welds everything small together and nothing is left */
-    {"good/numbers.obj", MDC_FORMAT_OBJ, 4, 2, 0, 0, 0},
-    {"good/cube.off", MDC_FORMAT_OFF, 8, 12, 8, 12, 1},
-    {"good/counts_on_keyword_line.off", MDC_FORMAT_OFF, 4, 4, 4, 4, 1},
-    {"good/colours.coff", MDC_FORMAT_OFF, 4, 4, 4, 4, 1},
-    {"good/no_keyword.off", MDC_FORMAT_OFF, 4, 4, 4, 4, 1},
-    {"good/normals_crlf.off", MDC_FORMAT_OFF, 3, 1, 3, 1, 0},
-    {"good/two_counts.off", MDC_FORMAT_OFF, 3, 1, 3, 1, 0},
-    {"good/cube_ascii.ply", MDC_FORMAT_PLY_ASCII, 8, 12, 8, 12, 1},
-    {"good/cube_le.ply", MDC_FORMAT_PLY_BINARY_LE, 8, 12, 8, 12, 1},
-    {"good/cube_be.ply", MDC_FORMAT_PLY_BINARY_BE, 8, 12, 8, 12, 1},
-    {"good/cube_ascii.stl", MDC_FORMAT_STL_ASCII, 36, 12, 8, 12, 1},
-    {"good/cube_bin.stl", MDC_FORMAT_STL_BINARY, 36, 12, 8, 12, 1},
-    {"good/cube_bin_solid.stl", MDC_FORMAT_STL_BINARY, 36, 12, 8, 12, 1},
-    {"good/two_solids.stl", MDC_FORMAT_STL_ASCII, 36, 12, 8, 12, 1},
+    {"good/numbers.obj", MDC_FORMAT_OBJ, 4, 2, 0, 0, 0, 0},
+    {"good/cube.off", MDC_FORMAT_OFF, 8, 12, 8, 12, 1, 0},
+    {"good/counts_on_keyword_line.off", MDC_FORMAT_OFF, 4, 4, 4, 4, 1, 0},
+    {"good/colours.coff", MDC_FORMAT_OFF, 4, 4, 4, 4, 1, 0},
+    {"good/no_keyword.off", MDC_FORMAT_OFF, 4, 4, 4, 4, 1, 0},
+    {"good/normals_crlf.off", MDC_FORMAT_OFF, 3, 1, 3, 1, 0, 0},
+    {"good/two_counts.off", MDC_FORMAT_OFF, 3, 1, 3, 1, 0, 0},
+    {"good/cube_ascii.ply", MDC_FORMAT_PLY_ASCII, 8, 12, 8, 12, 1, 0},
+    {"good/cube_le.ply", MDC_FORMAT_PLY_BINARY_LE, 8, 12, 8, 12, 1, 0},
+    {"good/cube_be.ply", MDC_FORMAT_PLY_BINARY_BE, 8, 12, 8, 12, 1, 0},
+    {"good/cube_ascii.stl", MDC_FORMAT_STL_ASCII, 36, 12, 8, 12, 1, 0},
+    {"good/cube_bin.stl", MDC_FORMAT_STL_BINARY, 36, 12, 8, 12, 1, 0},
+    {"good/cube_bin_solid.stl", MDC_FORMAT_STL_BINARY, 36, 12, 8, 12, 1, 0},
+    {"good/two_solids.stl", MDC_FORMAT_STL_ASCII, 36, 12, 8, 12, 1, 0},
+    /* what other tools read and this library once refused (issue 18) */
+    {"good/obj_cr_only.obj", MDC_FORMAT_OBJ, 8, 12, 8, 12, 1, 0},
+    {"good/obj_line_continuation.obj", MDC_FORMAT_OBJ, 3, 1, 3, 1, 0, 0},
+    {"good/obj_continued_statements.obj", MDC_FORMAT_OBJ, 8, 12, 8, 12, 1, 0},
+    {"good/obj_comment_2mib.obj", MDC_FORMAT_OBJ, 8, 12, 8, 12, 1, 0},
+    {"good/off_one_line.off", MDC_FORMAT_OFF, 8, 12, 8, 12, 1, 0},
+    {"good/stl_ascii_missing_endsolid.stl", MDC_FORMAT_STL_ASCII, 3, 1, 3, 1, 0, 1},
 };
 #define GOOD_COUNT (sizeof goods / sizeof goods[0])
 
@@ -387,6 +395,9 @@ TEST(good_files_read_from_path_and_memory)
         size_t size = 0;
         if (st != MDC_OK) printf("  %s: %s (line %lld)\n", g->file, d.message, (long long)d.line);
         ASSERT_STATUS(st, MDC_OK);
+        ASSERT_EQ(d.status, MDC_OK);
+        if (MDC_DIAG_HAS_WARNING(&d) != g->warns) printf("  %s: diag \"%s\"\n", g->file, d.message);
+        ASSERT_EQ(MDC_DIAG_HAS_WARNING(&d), g->warns);
         s.struct_size = sizeof s;
         ASSERT_STATUS(mdc_mesh_get_stats(m, &s), MDC_OK);
         if (mdc_mesh_source_format(m) != g->format) printf("  %s: format %s\n", g->file, mdc_format_name(mdc_mesh_source_format(m)));
@@ -406,6 +417,7 @@ TEST(good_files_read_from_path_and_memory)
         buf = test_read_file(path, &size);
         ASSERT_TRUE(buf != NULL);
         ASSERT_STATUS(mdc_mesh_read_memory(buf, size, mdc_format_from_path(path), NULL, &mm, &d), MDC_OK);
+        ASSERT_EQ(MDC_DIAG_HAS_WARNING(&d), g->warns);
         ASSERT_EQ(mdc_mesh_vertex_count(mm), mdc_mesh_vertex_count(m));
         ASSERT_EQ(mdc_mesh_triangle_count(mm), mdc_mesh_triangle_count(m));
         ASSERT_TRUE(memcmp(mdc_mesh_positions(mm), mdc_mesh_positions(m),
@@ -524,12 +536,11 @@ static const bad_case bads[] = {
     {"bad/obj_bad_corner.obj", MDC_ERROR_PARSE, 4, NONE, 0, 0},
     {"bad/obj_empty.obj", MDC_ERROR_EMPTY_MESH, NONE, NONE, 0, 0},
     {"bad/obj_comments_only.obj", MDC_ERROR_EMPTY_MESH, NONE, NONE, 0, 0},
-    {"bad/obj_overlong_line.obj", MDC_ERROR_LIMIT_EXCEEDED, 4, NONE, 4096, 0},
+    {"bad/obj_overlong_data_line.obj", MDC_ERROR_LIMIT_EXCEEDED, 4, NONE, 4096, 0},
     {"bad/obj_texcoord_out_of_range.obj", MDC_ERROR_INDEX_OUT_OF_RANGE, 5, NONE, 0, 0},
     {"bad/obj_typo_keyword.obj", MDC_ERROR_PARSE, 2, NONE, 0, 0},
     {"bad/obj_too_many_values.obj", MDC_ERROR_PARSE, 2, NONE, 0, 0},
     {"bad/obj_polygon_limit.obj", MDC_ERROR_LIMIT_EXCEEDED, 9, NONE, 0, 8},
-    {"bad/obj_line_continuation.obj", MDC_ERROR_PARSE, 4, NONE, 0, 0},
     {"bad/obj_lone_minus.obj", MDC_ERROR_PARSE, 4, NONE, 0, 0},
     {"bad/obj_binary_garbage.obj", MDC_ERROR_PARSE, 1, NONE, 0, 0},
     {"bad/off_truncated_vertices.off", MDC_ERROR_TRUNCATED, ANY, NONE, 0, 0},
@@ -575,7 +586,8 @@ static const bad_case bads[] = {
     {"bad/stl_nan.stl", MDC_ERROR_NON_FINITE, NONE, 84 + 50 * 3 + 12 + 16, 0, 0},
     {"bad/stl_solid_header_wrong_count.stl", MDC_ERROR_TRUNCATED, NONE, 80, 0, 0},
     {"bad/stl_empty_binary.stl", MDC_ERROR_EMPTY_MESH, NONE, NONE, 0, 0},
-    {"bad/stl_ascii_missing_endsolid.stl", MDC_ERROR_TRUNCATED, ANY, NONE, 0, 0},
+    {"bad/stl_ascii_cut_in_facet.stl", MDC_ERROR_TRUNCATED, 12, NONE, 0, 0},
+    {"bad/stl_ascii_quad_facet.stl", MDC_ERROR_PARSE, 14, NONE, 0, 0},
     {"bad/stl_ascii_nan.stl", MDC_ERROR_NON_FINITE, 5, NONE, 0, 0},
     {"bad/stl_ascii_two_vertices.stl", MDC_ERROR_PARSE, 6, NONE, 0, 0},
     {"bad/stl_ascii_bad_keyword.stl", MDC_ERROR_PARSE, 5, NONE, 0, 0},
@@ -804,34 +816,271 @@ TEST(file_windows_read_like_memory)
     free(text);
 }
 
+/* Reads text from memory and from a file of its own (which goes through
+ * the 1 MiB window) and checks the status, the line of the diagnostic
+ * (NONE: not checked) and, on success, the input faces. */
+static void read_both(const char *tag, const void *text, size_t n, mdc_format f, const mdc_mesh_params *p,
+                      mdc_status want, uint64_t line, size_t faces)
+{
+    static const char *const ext[] = {"a", "obj", "off", "ply", "ply", "ply", "ply", "stl", "stl", "stl"};
+    char path[512], name[64];
+    mdc_mesh *m = NULL;
+    mdc_diag d;
+    snprintf(name, sizeof name, "both_%s.%s", tag, (unsigned)f < 10 ? ext[f] : "x");
+    tmp_path(name, path, sizeof path);
+    ASSERT_TRUE(write_bytes(path, text, n));
+    for (int from_file = 0; from_file < 2; ++from_file) {
+        mdc_status st = from_file ? mdc_mesh_read_file(path, f, p, &m, &d)
+                                  : mdc_mesh_read_memory(text, n, f, p, &m, &d);
+        if (st != want || (line != NONE && d.line != line))
+            printf("  %s (%s): %s line %lld \"%s\"\n", tag, from_file ? "file" : "memory", mdc_status_name(st),
+                   (long long)d.line, d.message);
+        ASSERT_STATUS(st, want);
+        ASSERT_EQ(d.status, want);
+        if (line != NONE) ASSERT_EQ(d.line, line);
+        if (st == MDC_OK) {
+            ASSERT_EQ(mdc_mesh_input_face_count(m), faces);
+            mdc_mesh_free(m);
+            m = NULL;
+        } else {
+            ASSERT_TRUE(m == NULL);
+            ASSERT_TRUE(d.message[0] != '\0');
+        }
+    }
+    remove(path);
+}
+
 TEST(long_lines_against_the_limit)
 {
-    /* a 3 MiB comment line: over the default limit from a file and from
-     * memory; under a raised limit, both read */
-    char path[512];
+    /* A 3 MiB comment line carries no data: it is skipped from a file
+     * (longer than the window) and from memory, and the lines after it
+     * keep their numbers. A data line as long is refused, at its line,
+     * unless the limit is raised. */
     size_t n = (3u << 20) + 64, k = 0;
     char *s = (char *)malloc(n);
     mdc_mesh_params p;
-    mdc_mesh *m = NULL;
-    mdc_diag d;
     ASSERT_TRUE(s != NULL);
-    k += (size_t)sprintf(s + k, "v 0 0 0\nv 1 0 0\n#");
+    k += (size_t)sprintf(s + k, "v 0 0 0\nv 1 0 0\n  #");
     memset(s + k, 'c', 3u << 20);
     k += 3u << 20;
     k += (size_t)sprintf(s + k, "\nv 0 1 0\nf 1 2 3");
-    tmp_path("long.obj", path, sizeof path);
-    ASSERT_TRUE(write_bytes(path, s, k));
-    ASSERT_STATUS(mdc_mesh_read_file(path, MDC_FORMAT_AUTO, NULL, &m, &d), MDC_ERROR_LIMIT_EXCEEDED);
-    ASSERT_EQ(d.line, 3);
-    ASSERT_STATUS(mdc_mesh_read_memory(s, k, MDC_FORMAT_OBJ, NULL, &m, &d), MDC_ERROR_LIMIT_EXCEEDED);
-    ASSERT_EQ(d.line, 3);
+    read_both("comment", s, k, MDC_FORMAT_OBJ, NULL, MDC_OK, NONE, 1);
+    memcpy(s + k - 7, "f 1 2 x", 7);
+    read_both("comment_then_error", s, k, MDC_FORMAT_OBJ, NULL, MDC_ERROR_PARSE, 5, 0);
+    /* the same comment in OFF */
+    k = (size_t)sprintf(s, "OFF\n#");
+    memset(s + k, 'c', 3u << 20);
+    k += 3u << 20;
+    k += (size_t)sprintf(s + k, "\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    read_both("comment_off", s, k, MDC_FORMAT_OFF, NULL, MDC_OK, NONE, 1);
+    memcpy(s + k - 8, "3 0 1 7\n", 8);
+    read_both("comment_off_then_error", s, k, MDC_FORMAT_OFF, NULL, MDC_ERROR_INDEX_OUT_OF_RANGE, 7, 0);
+    /* a data line: blanks inside a vertex statement */
+    k = (size_t)sprintf(s, "v 0 0 0\nv 1 0 0\nv 0 1");
+    memset(s + k, ' ', 3u << 20);
+    k += 3u << 20;
+    k += (size_t)sprintf(s + k, "0\nf 1 2 3\n");
+    read_both("data", s, k, MDC_FORMAT_OBJ, NULL, MDC_ERROR_LIMIT_EXCEEDED, 3, 0);
     MDC_MESH_PARAMS_INIT(&p);
     p.max_line_length = 4u << 20;
-    ASSERT_STATUS(mdc_mesh_read_file(path, MDC_FORMAT_AUTO, &p, &m, &d), MDC_OK);
-    ASSERT_EQ(mdc_mesh_triangle_count(m), 1);
-    mdc_mesh_free(m);
-    remove(path);
+    read_both("data_raised", s, k, MDC_FORMAT_OBJ, &p, MDC_OK, NONE, 1);
+    /* and in OFF */
+    k = (size_t)sprintf(s, "OFF\n3 1 0\n0 0 0\n1 0 0 ");
+    memset(s + k, ' ', 3u << 20);
+    k += 3u << 20;
+    k += (size_t)sprintf(s + k, "\n0 1 0\n3 0 1 2\n");
+    read_both("data_off", s, k, MDC_FORMAT_OFF, NULL, MDC_ERROR_LIMIT_EXCEEDED, 4, 0);
     free(s);
+}
+
+/* Issue 18: six kinds of file that common tools (MeshLab, Blender,
+ * assimp, trimesh) read, and how this library reads them. */
+TEST(files_other_tools_read)
+{
+    mdc_mesh_params p;
+    mdc_mesh *m = NULL;
+    mdc_diag d;
+    MDC_MESH_PARAMS_INIT(&p);
+    p.cleanup = 0;
+
+    /* 1. classic Mac line ends: one line per CR, in every text reader,
+     * with the line numbers of an error; CRLF files are not changed */
+    {
+        static const char cr_obj[] = "# mac\rv 0 0 0\rv 1 0 0\rv 0 1 0\rf 1 2 3\r";
+        static const char cr_bad[] = "v 0 0 0\rv 1 0 0\r\rv 0 1 x\rf 1 2 3\r";
+        static const char crlf_bad[] = "v 0 0 0\r\nv 1 0 0\r\n\r\nv 0 1 x\r\nf 1 2 3\r\n";
+        static const char cr_far[] = "v 0 0 0\rv 1 0 0\rv 0 1 0\rf 1 2 9\r";
+        static const char cr_off[] = "OFF\r# mac\r3 1 0\r0 0 0\r1 0 0\r0 1 0\r3 0 1 2\r";
+        static const char cr_off_bad[] = "OFF\r3 1 0\r0 0 0\r1 0 0\r0 1 q\r3 0 1 2\r";
+        static const char cr_stl[] = "solid m\rfacet normal 0 0 1\router loop\rvertex 0 0 0\rvertex 1 0 0\r"
+                                     "vertex 0 1 0\rendloop\rendfacet\rendsolid m\r";
+        static const char cr_stl_bad[] = "solid m\rfacet normal 0 0 1\router loop\rvertex 0 0 0\rvertex 1 0 0\r"
+                                         "vertex 0 1 nan\rendloop\rendfacet\rendsolid m\r";
+        read_both("cr_obj", cr_obj, sizeof cr_obj - 1, MDC_FORMAT_AUTO, &p, MDC_OK, NONE, 1);
+        read_both("cr_bad", cr_bad, sizeof cr_bad - 1, MDC_FORMAT_OBJ, &p, MDC_ERROR_PARSE, 4, 0);
+        read_both("crlf_bad", crlf_bad, sizeof crlf_bad - 1, MDC_FORMAT_OBJ, &p, MDC_ERROR_PARSE, 4, 0);
+        read_both("cr_far", cr_far, sizeof cr_far - 1, MDC_FORMAT_OBJ, &p, MDC_ERROR_INDEX_OUT_OF_RANGE, 4, 0);
+        read_both("cr_off", cr_off, sizeof cr_off - 1, MDC_FORMAT_AUTO, &p, MDC_OK, NONE, 1);
+        read_both("cr_off_bad", cr_off_bad, sizeof cr_off_bad - 1, MDC_FORMAT_OFF, &p, MDC_ERROR_PARSE, 5, 0);
+        read_both("cr_stl", cr_stl, sizeof cr_stl - 1, MDC_FORMAT_AUTO, &p, MDC_OK, NONE, 1);
+        read_both("cr_stl_bad", cr_stl_bad, sizeof cr_stl_bad - 1, MDC_FORMAT_STL, &p, MDC_ERROR_NON_FINITE, 6, 0);
+        ASSERT_EQ(mdc_format_sniff(cr_obj, sizeof cr_obj - 1), MDC_FORMAT_OBJ);
+        ASSERT_EQ(mdc_format_sniff(cr_off, sizeof cr_off - 1), MDC_FORMAT_OFF);
+    }
+    /* a big CR file crosses the window many times and reads as its LF twin */
+    {
+        size_t size = 0;
+        char *text = big_obj(&size, 300), path[512];
+        mdc_mesh *a = NULL;
+        ASSERT_TRUE(text != NULL);
+        ASSERT_GE(size, 2u << 20);
+        ASSERT_STATUS(mdc_mesh_read_memory(text, size, MDC_FORMAT_OBJ, &p, &m, &d), MDC_OK);
+        for (size_t i = 0; i < size; ++i)
+            if (text[i] == '\n') text[i] = '\r';
+        tmp_path("big_cr.obj", path, sizeof path);
+        ASSERT_TRUE(write_bytes(path, text, size));
+        ASSERT_STATUS(mdc_mesh_read_file(path, MDC_FORMAT_AUTO, &p, &a, &d), MDC_OK);
+        ASSERT_EQ(mdc_mesh_triangle_count(a), mdc_mesh_triangle_count(m));
+        ASSERT_EQ(mdc_mesh_vertex_count(a), mdc_mesh_vertex_count(m));
+        ASSERT_TRUE(memcmp(mdc_mesh_positions(a), mdc_mesh_positions(m),
+                           3 * sizeof(double) * mdc_mesh_vertex_count(m)) == 0);
+        ASSERT_TRUE(memcmp(mdc_mesh_triangles(a), mdc_mesh_triangles(m),
+                           3 * sizeof(uint32_t) * mdc_mesh_triangle_count(m)) == 0);
+        mdc_mesh_free(a);
+        mdc_mesh_free(m);
+        m = NULL;
+        remove(path);
+        free(text);
+    }
+
+    /* 2. a backslash at the end of a line continues the statement */
+    {
+        static const char bad_after[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 \\\n 3 x\n";
+        static const char skipped[] = "v 0 0 0\nl 1 \\\n 2\nv 1 0 0\nv 0 1 0\nf 1 2 \\\n3\n";
+        static const char at_end[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 \\";
+        static const char not_last[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 \\ 3\n";
+        static const char in_comment[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\n# \\\nf 1 2 3\n";
+        const uint32_t *t;
+        ASSERT_STATUS(mdc_mesh_read_file(IO_DIR "good/obj_line_continuation.obj", MDC_FORMAT_AUTO, &p, &m, &d),
+                      MDC_OK);
+        t = mdc_mesh_triangles(m);
+        ASSERT_EQ(mdc_mesh_triangle_count(m), 1);
+        ASSERT_EQ(t[0], 0);
+        ASSERT_EQ(t[1], 1);
+        ASSERT_EQ(t[2], 2);
+        mdc_mesh_free(m);
+        m = NULL;
+        read_both("cont_bad_after", bad_after, sizeof bad_after - 1, MDC_FORMAT_OBJ, &p, MDC_ERROR_PARSE, 5, 0);
+        read_both("cont_skipped", skipped, sizeof skipped - 1, MDC_FORMAT_OBJ, &p, MDC_OK, NONE, 1);
+        read_both("cont_at_end", at_end, sizeof at_end - 1, MDC_FORMAT_OBJ, &p, MDC_OK, NONE, 1);
+        read_both("cont_not_last", not_last, sizeof not_last - 1, MDC_FORMAT_OBJ, &p, MDC_ERROR_PARSE, 4, 0);
+        read_both("cont_in_comment", in_comment, sizeof in_comment - 1, MDC_FORMAT_OBJ, &p, MDC_OK, NONE, 1);
+    }
+    /* continued faces on both sides of every window boundary of a file */
+    {
+        size_t cap = 3u << 20, n = 0;
+        char *text = (char *)malloc(cap + 256);
+        int faces = 0;
+        ASSERT_TRUE(text != NULL);
+        n += (size_t)sprintf(text, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n");
+        while (n < cap) {
+            n += (size_t)sprintf(text + n, faces % 3 ? "f 1 2 \\\n  3\n" : "f 2 \\ \n4 \\\n 3 # %d\n", faces);
+            ++faces;
+        }
+        read_both("cont_windows", text, n, MDC_FORMAT_OBJ, &p, MDC_OK, NONE, (size_t)faces);
+        memcpy(text + n - 3, "-9\n", 3);
+        read_both("cont_windows_bad", text, n, MDC_FORMAT_OBJ, &p, MDC_ERROR_INDEX_OUT_OF_RANGE,
+                  4 + 7 * (uint64_t)(faces / 3) + 3 * (uint64_t)(faces % 3), 0);
+        free(text);
+    }
+
+    /* 3. a comment line over max_line_length is skipped (more in
+     * long_lines_against_the_limit); a data line over it is not */
+    {
+        mdc_mesh_params q = p;
+        q.max_line_length = 4096;
+        ASSERT_STATUS(mdc_mesh_read_file(IO_DIR "good/obj_overlong_comment.obj", MDC_FORMAT_AUTO, &q, &m, &d),
+                      MDC_OK);
+        ASSERT_EQ(mdc_mesh_input_face_count(m), 1);
+        mdc_mesh_free(m);
+        m = NULL;
+        ASSERT_STATUS(mdc_mesh_read_file(IO_DIR "bad/obj_overlong_data_line.obj", MDC_FORMAT_AUTO, &q, &m, &d),
+                      MDC_ERROR_LIMIT_EXCEEDED);
+        ASSERT_EQ(d.line, 4);
+        ASSERT_STATUS(mdc_mesh_read_file(IO_DIR "good/obj_comment_2mib.obj", MDC_FORMAT_AUTO, &q, &m, &d), MDC_OK);
+        ASSERT_EQ(mdc_mesh_input_face_count(m), 12);
+        mdc_mesh_free(m);
+        m = NULL;
+    }
+
+    /* 4. OFF with no line break: a stream of tokens */
+    {
+        static const char bad_index[] = "OFF 3 1 0 0 0 0 1 0 0 0 1 0 3 0 1 9";
+        static const char over_lines[] = "OFF 3 1 0 0 0 0\n1 0 0 # c\n\n0 1 0\n3 0\n1 2";
+        static const char coff[] = "COFF 3 1 0 0 0 0 1 1 1 1 1 0 0 1 1 1 1 0 1 0 1 1 1 1 3 0 1 2";
+        static const char colour[] = "OFF 3 1 0 0 0 0 1 0 0 0 1 0 3 0 1 2 255 0 0";
+        static const char short_[] = "OFF 3 2 0 0 0 0 1 0 0 0 1 0 3 0 1 2 3 0 2";
+        const uint32_t *t;
+        ASSERT_STATUS(mdc_mesh_read_file(IO_DIR "good/off_one_line.off", MDC_FORMAT_AUTO, &p, &m, &d), MDC_OK);
+        t = mdc_mesh_triangles(m);
+        ASSERT_EQ(mdc_mesh_triangle_count(m), 12);
+        ASSERT_EQ(t[0], 0);
+        ASSERT_EQ(t[1], 3);
+        ASSERT_EQ(t[2], 2);
+        ASSERT_EQ(t[33], 3);
+        ASSERT_EQ(t[34], 4);
+        ASSERT_EQ(t[35], 7);
+        ASSERT_TRUE(mdc_mesh_positions(m)[3 * 6 + 0] == 1.0 && mdc_mesh_positions(m)[3 * 6 + 2] == 1.0);
+        mdc_mesh_free(m);
+        m = NULL;
+        read_both("off_bad_index", bad_index, sizeof bad_index - 1, MDC_FORMAT_OFF, &p,
+                  MDC_ERROR_INDEX_OUT_OF_RANGE, 1, 0);
+        ASSERT_STATUS(mdc_mesh_read_memory(bad_index, sizeof bad_index - 1, MDC_FORMAT_OFF, &p, &m, &d),
+                      MDC_ERROR_INDEX_OUT_OF_RANGE);
+        ASSERT_EQ(d.face, 0);
+        read_both("off_over_lines", over_lines, sizeof over_lines - 1, MDC_FORMAT_OFF, &p, MDC_OK, NONE, 1);
+        read_both("off_coff", coff, sizeof coff - 1, MDC_FORMAT_OFF, &p, MDC_OK, NONE, 1);
+        read_both("off_colour", colour, sizeof colour - 1, MDC_FORMAT_OFF, &p, MDC_ERROR_PARSE, 1, 0);
+        read_both("off_short", short_, sizeof short_ - 1, MDC_FORMAT_OFF, &p, MDC_ERROR_TRUNCATED, 1, 0);
+    }
+
+    /* 5. ASCII STL cut after a whole facet: read, with a warning; cut
+     * inside a facet, or before any: an error */
+    {
+        static const char none[] = "solid x\n";
+        ASSERT_STATUS(mdc_mesh_read_file(IO_DIR "good/stl_ascii_missing_endsolid.stl", MDC_FORMAT_AUTO, &p, &m,
+                                         &d),
+                      MDC_OK);
+        ASSERT_EQ(d.status, MDC_OK);
+        ASSERT_TRUE(MDC_DIAG_HAS_WARNING(&d));
+        ASSERT_EQ(d.line, 8);
+        ASSERT_TRUE(strstr(d.message, "endsolid") != NULL);
+        ASSERT_EQ(mdc_mesh_input_face_count(m), 1);
+        mdc_mesh_free(m);
+        m = NULL;
+        /* a file with its endsolid leaves no warning behind */
+        ASSERT_STATUS(mdc_mesh_read_file(IO_DIR "good/cube_ascii.stl", MDC_FORMAT_AUTO, &p, &m, &d), MDC_OK);
+        ASSERT_TRUE(!MDC_DIAG_HAS_WARNING(&d));
+        ASSERT_EQ(d.line, NONE);
+        mdc_mesh_free(m);
+        m = NULL;
+        read_both("stl_none", none, sizeof none - 1, MDC_FORMAT_STL, &p, MDC_ERROR_TRUNCATED, 1, 0);
+        ASSERT_STATUS(mdc_mesh_read_file(IO_DIR "bad/stl_ascii_cut_in_facet.stl", MDC_FORMAT_AUTO, &p, &m, &d),
+                      MDC_ERROR_TRUNCATED);
+        ASSERT_EQ(d.line, 12);
+    }
+
+    /* 6. an ASCII STL loop of four vertices: refused at the fourth,
+     * whatever max_polygon_vertices allows */
+    {
+        mdc_mesh_params q = p;
+        q.max_polygon_vertices = 100;
+        ASSERT_STATUS(mdc_mesh_read_file(IO_DIR "bad/stl_ascii_quad_facet.stl", MDC_FORMAT_AUTO, &q, &m, &d),
+                      MDC_ERROR_PARSE);
+        ASSERT_TRUE(m == NULL);
+        ASSERT_EQ(d.line, 14);
+        ASSERT_TRUE(strstr(d.message, "triangle") != NULL);
+    }
 }
 
 /* Minimal records with no final newline are whole files, and a line over
@@ -911,8 +1160,10 @@ TEST(limits_stop_before_allocating)
         ASSERT_STATUS(mdc_mesh_read_memory(buf, size, MDC_FORMAT_AUTO, &p, &m, &d), MDC_ERROR_LIMIT_EXCEEDED);
         MDC_MESH_PARAMS_INIT(&p);
         p.max_line_length = 16;
-        if (i == 3 || i == 5) {
-            ASSERT_STATUS(mdc_mesh_read_memory(buf, size, MDC_FORMAT_AUTO, &p, &m, &d), i == 5 ? MDC_OK : MDC_ERROR_LIMIT_EXCEEDED);
+        /* binary data has no lines; the only line of cube.off over 16
+         * bytes is a comment, which carries no data and is exempt */
+        if (i == 1 || i == 3 || i == 5) {
+            ASSERT_STATUS(mdc_mesh_read_memory(buf, size, MDC_FORMAT_AUTO, &p, &m, &d), i != 3 ? MDC_OK : MDC_ERROR_LIMIT_EXCEEDED);
             mdc_mesh_free(m);
             m = NULL;
         } else {
@@ -1302,6 +1553,7 @@ int main(void)
     RUN(shared_hostile_files_match_their_manifest);
     RUN(file_windows_read_like_memory);
     RUN(long_lines_against_the_limit);
+    RUN(files_other_tools_read);
     RUN(minimal_files_and_long_line_positions);
     RUN(limits_stop_before_allocating);
     RUN(round_trips_through_every_writer);

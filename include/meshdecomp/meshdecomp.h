@@ -98,10 +98,18 @@ MDC_API const char *mdc_status_string(mdc_status status);
 MDC_API const char *mdc_status_name(mdc_status status);
 
 /* ------------------------------------------------------------------------ */
-/* Diagnostics: where and why a call failed. */
+/* Diagnostics: where and why a call failed, or what a call that succeeded
+ * warns about. After a failure, status is the status returned. After a
+ * success, status is MDC_OK and message is empty, unless the call has a
+ * warning to give (something in the input it read past): then message
+ * holds it, and line, offset and face say where, as for an error.
+ * MDC_DIAG_HAS_WARNING tells the two apart. Only the mesh readers warn so
+ * far (docs/formats.md lists when); a warning never changes the result. */
 
 #define MDC_DIAG_NONE UINT64_MAX
 #define MDC_DIAG_MESSAGE_SIZE 256
+/* 1 when d (a filled mdc_diag *) holds the warning of a call that succeeded. */
+#define MDC_DIAG_HAS_WARNING(d) ((d)->status == MDC_OK && (d)->message[0] != '\0')
 
 typedef struct mdc_diag {
     mdc_status status; /* the status the call returned */
@@ -246,7 +254,9 @@ MDC_API mdc_status mdc_mesh_create(const void *positions, mdc_scalar_type type,
  * max_polygon_vertices, max_line_length), MDC_ERROR_UNSUPPORTED (binary or
  * 4D OFF, PLY other than 1.0), MDC_ERROR_EMPTY_MESH (no faces) or
  * MDC_ERROR_OUT_OF_MEMORY. Errors carry the 1-based line (text, and the
- * header of a binary PLY) or the byte offset (binary) in diag. Numbers are
+ * header of a binary PLY) or the byte offset (binary) in diag. On success
+ * diag may hold a warning (MDC_DIAG_HAS_WARNING): an ASCII STL that ends
+ * after a whole facet without "endsolid" is read, and says so. Numbers are
  * read independently of the locale. docs/formats.md lists what each reader
  * accepts and refuses. */
 MDC_API mdc_status mdc_mesh_read_file(const char *path, mdc_format format,

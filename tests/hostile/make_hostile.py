@@ -167,7 +167,7 @@ def make_obj():
         b"\xff\xfe" + CUBE_OBJ.encode("utf-16-le"))
     add("obj_bom_crlf.obj", "obj", "UTF-8 BOM and CRLF line ends", FIXUP, 12, "tinyobjloader/tinyobjloader#394",
         b"\xef\xbb\xbf" + CUBE_OBJ.replace("\n", "\r\n").encode())
-    add("obj_cr_only_line_ends.obj", "obj", "classic Mac CR line ends: one long line", REJECT, None, "-",
+    add("obj_cr_only_line_ends.obj", "obj", "classic Mac CR line ends (issue 18: read, CR ends a line)", FIXUP, 12, "-",
         CUBE_OBJ.replace("\n", "\r"))
     add("obj_no_final_newline_on_vertex.obj", "obj", "faces first and the last vertex line without a newline",
         FIXUP, 12, "assimp/assimp#1415", obj_f(CUBE_TRIS) + obj_v().rstrip("\n"))
@@ -186,7 +186,7 @@ def make_obj():
         obj_v() + "vt 0 0\nvn 0 0 1\n" + "".join(
             "f %d/1 %d//1 %d/1/1\n" % tuple(i + 1 for i in t) if k % 2 else
             "f %d %d %d\n" % tuple(i - 8 for i in t) for k, t in enumerate(CUBE_TRIS)))
-    add("obj_line_over_1mib.obj", "obj", "a comment line of 1.5 MiB, above max_line_length", REJECT, None,
+    add("obj_line_over_1mib.obj", "obj", "a comment line of 1.5 MiB (issue 18: skipped, no data)", FIXUP, 12,
         "-", obj_v() + "#" + "x" * (3 << 19) + "\n" + obj_f(CUBE_TRIS))
     add("obj_only_comments.obj", "obj", "nothing but comments and blank lines", REJECT, None, "-",
         "# one\n\n   \n# two\n")
@@ -195,7 +195,7 @@ def make_obj():
         "MeshInspector/MeshLib#5297", obj_v())
     add("obj_keyword_glued_to_number.obj", "obj", "'v1 0 0' would drop a vertex and shift every index",
         REJECT, None, "-", "v 0 0 0\nv1 0 0\nv 0 1 0\nf 1 2 3\n")
-    add("obj_line_continuation.obj", "obj", "backslash line continuation (not supported)", REJECT, None, "-",
+    add("obj_line_continuation.obj", "obj", "backslash line continuation (issue 18: one statement)", FIXUP, 1, "-",
         obj_v() + "f 1 2 \\\n3\n")
     add("obj_nul_inside_line.obj", "obj", "a NUL byte inside a vertex line", REJECT, None, "-",
         "v 0 0 0\nv 1 0\0 0\nv 0 1 0\nf 1 2 3\n")
@@ -511,7 +511,7 @@ def make_stl_binary():
 def make_stl_ascii():
     good = stl_ascii()
     add("stla_cube.stl", "stl-ascii", "a plain cube", FIXUP, 12, "-", good)
-    add("stla_missing_endsolid.stl", "stl-ascii", "no endsolid", REJECT, None, "-",
+    add("stla_missing_endsolid.stl", "stl-ascii", "no endsolid after whole facets (issue 18: read, warned)", FIXUP, 12, "-",
         good[:good.rindex("endsolid")])
     add("stla_missing_endloop.stl", "stl-ascii", "a facet without endloop", REJECT, None, "-",
         good.replace("    endloop\n", "", 1))
@@ -531,7 +531,7 @@ def make_stl_ascii():
         good.upper())
     add("stla_no_normal.stl", "stl-ascii", "facets without 'normal'", FIXUP, 12, "-",
         good.replace("facet normal 0 0 0", "facet"))
-    add("stla_quad_facet.stl", "stl-ascii", "a facet loop of 4 vertices", FIXUP, 2, "-",
+    add("stla_quad_facet.stl", "stl-ascii", "a facet loop of 4 vertices (issue 18: a facet is a triangle)", REJECT, None, "-",
         "solid q\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nvertex 0 1 0\n"
         "endloop\nendfacet\nendsolid q\n")
     add("stla_two_solids.stl", "stl-ascii", "two solids in one file", FIXUP, 12, "-",
