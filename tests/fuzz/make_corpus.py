@@ -179,6 +179,15 @@ def reader_seeds(w, mkshape):
     w.put("read_stl", "gen_cube_binary_solid_header.stl", stl_binary(CUBE_V, CUBE_T, b"solid but binary"))
     for enc in ("ascii", "binary_little_endian", "binary_big_endian"):
         w.put("read_ply", "gen_cube_labels_%s.ply" % enc, ply(CUBE_V, CUBE_T, enc, lab))
+    # what other tools write (issue 18): classic Mac line ends, OBJ
+    # continuations, OFF as one stream of values, ASCII STL without endsolid
+    w.put("read_obj", "gen_tube_cr.obj", obj(tv, tf).replace(b"\n", b"\r"))
+    w.put("read_obj", "gen_cube_quads_continued.obj", obj(CUBE_V, CUBE_Q).replace(b"f 1 ", b"f 1 \\\n "))
+    w.put("read_off", "gen_tetra_cr.off", off(TETRA_V, TETRA_F).replace(b"\n", b"\r"))
+    w.put("read_off", "gen_cube_quads_one_line.off", off(CUBE_V, CUBE_Q).replace(b"\n", b" ").strip())
+    w.put("read_stl", "gen_tetra_ascii_cr.stl", stl_ascii(TETRA_V, TETRA_F).replace(b"\n", b"\r"))
+    w.put("read_stl", "gen_tetra_ascii_no_endsolid.stl",
+          stl_ascii(TETRA_V, TETRA_F)[:stl_ascii(TETRA_V, TETRA_F).rindex(b"endsolid")])
     w.put("read_seg", "gen_twelve.seg", "".join("%d\n" % l for l in lab).encode())
     w.put("read_seg", "gen_crlf_bom.seg", b"\xef\xbb\xbf0\r\n1\r\n4294967294\r\n")
     w.put("read_seg", "gen_one_line.seg", b"0 1 2 3\t4 5")
@@ -190,6 +199,8 @@ def reader_seeds(w, mkshape):
                  ("read_off", "gen_tetra.off")):
         w.put("read_auto", n, w.wanted[t][n])
     w.put("read_auto", "gen_off_without_keyword.off", off(TETRA_V, TETRA_F)[4:])
+    w.put("read_auto", "gen_tube_cr.obj", w.wanted["read_obj"]["gen_tube_cr.obj"])
+    w.put("read_auto", "gen_cube_quads_one_line.off", w.wanted["read_off"]["gen_cube_quads_one_line.off"])
     w.copy_dir("read_auto", hostile, {".obj", ".off", ".ply", ".stl"}, "hostile_")
     if mkshape:
         with tempfile.TemporaryDirectory() as tmp:
