@@ -599,30 +599,111 @@ static int paeth(int a, int b, int c)
     return pb <= pc ? b : c;
 }
 
+/* The filter heuristic's cost of one filtered byte: its size as a signed
+ * difference. */
+#define BYTE_COST(v) ((v) < 128 ? (uint32_t)(v) : 256u - (uint32_t)(v))
+
 /* Filters row `cur` (with `prev` above it, zeros for the first row) into
- * out[0..n) with filter type f. */
-static void filter_row(int f, const unsigned char *cur, const unsigned char *prev, size_t n,
-                       int bpp, unsigned char *out)
+ * out[0..n) with filter type f and returns the heuristic cost of the
+ * result. One loop per type, with the first pixel (no left neighbour)
+ * apart, so that the compiler can keep each loop free of branches. */
+static uint64_t filter_row(int f, const unsigned char *cur, const unsigned char *prev, size_t n,
+                           size_t bpp, unsigned char *out)
 {
-    for (size_t i = 0; i < n; ++i) {
-        int a = i >= (size_t)bpp ? cur[i - (size_t)bpp] : 0, b = prev[i],
-            c = i >= (size_t)bpp ? prev[i - (size_t)bpp] : 0, pred = 0;
-        switch (f) {
-        case 1: pred = a; break;
-        case 2: pred = b; break;
-        case 3: pred = (a + b) / 2; break;
-        case 4: pred = paeth(a, b, c); break;
-        default: break;
+    uint64_t cost = 0;
+    size_t i, m = n < bpp ? n : bpp;
+    switch (f) {
+    case 0:
+        for (i = 0; i < n; ++i) {
+            out[i] = cur[i];
+            cost += BYTE_COST(out[i]);
         }
-        out[i] = (unsigned char)(cur[i] - pred);
+        break;
+    case 1:
+        for (i = 0; i < m; ++i) {
+            out[i] = cur[i];
+            cost += BYTE_COST(out[i]);
+        }
+        for (; i < n; ++i) {
+            out[i] = (unsigned char)(cur[i] - cur[i - bpp]);
+            cost += BYTE_COST(out[i]);
+        }
+        break;
+    case 2:
+        for (i = 0; i < n; ++i) {
+            out[i] = (unsigned char)(cur[i] - prev[i]);
+            cost += BYTE_COST(out[i]);
+        }
+        break;
+    case 3:
+        for (i = 0; i < m; ++i) {
+            out[i] = (unsigned char)(cur[i] - (prev[i] >> 1));
+            cost += BYTE_COST(out[i]);
+        }
+        for (; i < n; ++i) {
+            out[i] = (unsigned char)(cur[i] - ((cur[i - bpp] + prev[i]) >> 1));
+            cost += BYTE_COST(out[i]);
+        }
+        break;
+    default:
+        /* Paeth with no left neighbour predicts the byte above */
+        for (i = 0; i < m; ++i) {
+            out[i] = (unsigned char)(cur[i] - prev[i]);
+            cost += BYTE_COST(out[i]);
+        }
+        for (; i < n; ++i) {
+            out[i] = (unsigned char)(cur[i] - paeth(cur[i - bpp], prev[i], prev[i - bpp]));
+            cost += BYTE_COST(out[i]);
+        }
+        break;
     }
+    return cost;
 }
 
-static uint64_t row_cost(const unsigned char *r, size_t n)
+int mdc__png_filter(const mdc__alloc *al, const unsigned char *pixels, uint32_t width,
+                    uint32_t height, size_t stride, int channels, int out_channels, int filter,
+                    unsigned char *out)
 {
-    uint64_t s = 0;
-    for (size_t i = 0; i < n; ++i) s += r[i] < 128 ? r[i] : 256u - r[i];
-    return s;
+    size_t rowbytes = (size_t)width * (size_t)out_channels;
+    /* previous row, current row, then five candidate rows */
+    unsigned char *scratch = (unsigned char *)mdc__calloc_array(al, rowbytes, 7);
+    unsigned char *prev, *cur, *cand;
+    if (!scratch) return 0;
+    prev = scratch;
+    cur = scratch + rowbytes;
+    cand = scratch + 2 * rowbytes;
+    for (uint32_t y = 0; y < height; ++y) {
+        const unsigned char *src = pixels + (size_t)y * stride;
+        unsigned char *dst = out + (size_t)y * (rowbytes + 1);
+        int best = filter < 0 ? 0 : filter;
+        if (out_channels == channels) {
+            memcpy(cur, src, rowbytes);
+        } else {
+            for (uint32_t x = 0; x < width; ++x) memcpy(cur + 3 * (size_t)x, src + 4 * (size_t)x, 3);
+        }
+        if (filter < 0) {
+            uint64_t best_cost = UINT64_MAX;
+            for (int f = 0; f < 5; ++f) {
+                uint64_t cost = filter_row(f, cur, prev, rowbytes, (size_t)out_channels,
+                                           cand + (size_t)f * rowbytes);
+                if (cost < best_cost) {
+                    best_cost = cost;
+                    best = f;
+                }
+            }
+            memcpy(dst + 1, cand + (size_t)best * rowbytes, rowbytes);
+        } else {
+            (void)filter_row(best, cur, prev, rowbytes, (size_t)out_channels, dst + 1);
+        }
+        dst[0] = (unsigned char)best;
+        {
+            unsigned char *t = prev;
+            prev = cur;
+            cur = t;
+        }
+    }
+    mdc__free(al, scratch);
+    return 1;
 }
 
 static void put32(unsigned char *p, uint32_t v)
@@ -657,8 +738,8 @@ mdc_status mdc_png_write(const unsigned char *pixels, uint32_t width, uint32_t h
     mdc__alloc al;
     mdc_status st;
     int out_ch;
-    size_t rowbytes, fsize, scratch_n;
-    unsigned char *filtered = NULL, *scratch = NULL;
+    size_t rowbytes, fsize;
+    unsigned char *filtered = NULL;
     mdc__buf z = {NULL, 0, 0};
     uint32_t crc_table[256];
     unsigned char ihdr[13];
@@ -710,43 +791,10 @@ mdc_status mdc_png_write(const unsigned char *pixels, uint32_t width, uint32_t h
     /* sizes are below 2^31 thanks to the side limit, so none overflows */
     rowbytes = (size_t)width * (size_t)out_ch;
     fsize = (rowbytes + 1) * height;
-    scratch_n = rowbytes * 7;
     filtered = (unsigned char *)mdc__malloc(&al, fsize);
-    scratch = (unsigned char *)mdc__calloc_array(&al, scratch_n, 1);
-    if (!filtered || !scratch) goto oom;
-    {
-        /* scratch: previous row, current row, then five candidate rows */
-        unsigned char *prev = scratch, *cur = scratch + rowbytes, *cand = scratch + 2 * rowbytes;
-        for (uint32_t y = 0; y < height; ++y) {
-            const unsigned char *src = pixels + (size_t)y * stride;
-            unsigned char *dst = filtered + (size_t)y * (rowbytes + 1);
-            int best = p.filter < 0 ? 0 : p.filter;
-            if (out_ch == channels) {
-                memcpy(cur, src, rowbytes);
-            } else {
-                for (uint32_t x = 0; x < width; ++x) memcpy(cur + 3 * (size_t)x, src + 4 * (size_t)x, 3);
-            }
-            if (p.filter < 0) {
-                uint64_t best_cost = UINT64_MAX;
-                for (int f = 0; f < 5; ++f) {
-                    uint64_t cost;
-                    filter_row(f, cur, prev, rowbytes, out_ch, cand + (size_t)f * rowbytes);
-                    cost = row_cost(cand + (size_t)f * rowbytes, rowbytes);
-                    if (cost < best_cost) {
-                        best_cost = cost;
-                        best = f;
-                    }
-                }
-                memcpy(dst + 1, cand + (size_t)best * rowbytes, rowbytes);
-            } else {
-                filter_row(best, cur, prev, rowbytes, out_ch, dst + 1);
-            }
-            dst[0] = (unsigned char)best;
-            memcpy(prev, cur, rowbytes);
-        }
-    }
-    mdc__free(&al, scratch);
-    scratch = NULL;
+    if (!filtered ||
+        !mdc__png_filter(&al, pixels, width, height, stride, channels, out_ch, p.filter, filtered))
+        goto oom;
     if (!mdc__zlib_compress(&al, filtered, fsize, p.level, &z)) goto oom;
     mdc__free(&al, filtered);
     filtered = NULL;
@@ -769,7 +817,6 @@ mdc_status mdc_png_write(const unsigned char *pixels, uint32_t width, uint32_t h
     return MDC_OK;
 oom:
     mdc__free(&al, filtered);
-    mdc__free(&al, scratch);
     mdc__buf_free(&al, &z);
     return mdc__fail_simple(diag, MDC_ERROR_OUT_OF_MEMORY, "no memory to encode the PNG");
 io:

@@ -19,4 +19,14 @@ uint32_t mdc__adler32(uint32_t adler, const void *data, size_t n);
 int mdc__zlib_compress(const mdc__alloc *al, const unsigned char *data, size_t n, int level,
                        mdc__buf *out);
 
+/* PNG scanline filtering: writes height rows of 1 + width * out_channels
+ * bytes to out (a filter type byte, then the filtered row), reading rows of
+ * `channels` (3 or 4) bytes a pixel `stride` apart; out_channels 3 with
+ * channels 4 drops alpha. filter -1 picks per row the type with the
+ * smallest sum of absolute differences (the lowest type on a tie), 0 to 4
+ * uses that type for every row. Returns 0 on allocation failure. */
+int mdc__png_filter(const mdc__alloc *al, const unsigned char *pixels, uint32_t width,
+                    uint32_t height, size_t stride, int channels, int out_channels, int filter,
+                    unsigned char *out);
+
 #endif /* MDC_PNG_H */
