@@ -25,7 +25,7 @@
 #define NONE_ID UINT32_MAX
 /* Samples per band buffer: bounds scratch memory (12 bytes a sample) for
  * any image size and supersampling factor. */
-#define BAND_SAMPLES ((size_t)1 << 22)
+#define BAND_SAMPLES ((size_t)1 << 20)
 #define MAX_VIEWS 16u
 #define MAX_SUPERSAMPLE 8u
 #define MAX_LINE_WIDTH 256.0
@@ -372,6 +372,12 @@ typedef struct ctx {
     int line_ok;               /* any finite line point */
     /* band buffers */
     int bx0, by0, bw, bh;      /* band rectangle in samples */
+    int cy0, cy1;              /* the band's own rows, without the halo */
+    uint32_t *order;           /* nf: triangles by first band */
+    uint32_t *active;          /* nf: triangles of the current band */
+    size_t *band_off;          /* bands + 1: each band's run of `order` */
+    size_t *band_next;         /* bands: filling cursors */
+    float *zmax_rows;          /* k rows of the band's width (outlines) */
     float *z;
     uint32_t *id;
     unsigned char *rgba;       /* 4 per sample */
@@ -560,14 +566,30 @@ static int clamp_span(double lo, double hi, int a, int b, int *i0, int *i1)
 static double min3(double a, double b, double c) { return a < b ? (a < c ? a : c) : (b < c ? b : c); }
 static double max3(double a, double b, double c) { return a > b ? (a > c ? a : c) : (b > c ? b : c); }
 
+/* Narrows [*lo, *hi] (sample columns) to the columns where g * px + w0 >=
+ * -slack can hold, px being the column's centre minus ax; the bounds are
+ * widened by a sample so that rounding cannot cut a sample the test per
+ * sample would keep. NaN and infinite quotients leave the bounds as they
+ * are. */
+static void span_limit(double g, double w0, double ax, double *lo, double *hi)
+{
+    double t = (-1e-9 - w0) / g + ax - 0.5;
+    if (g > 0.0) {
+        if (t - 1.0 > *lo) *lo = floor(t - 1.0);
+    } else if (g < 0.0) {
+        if (t + 1.0 < *hi) *hi = ceil(t + 1.0);
+    }
+}
+
 /* Writes triangle `id` into the band's depth and id buffers where it is
- * nearer than what is there. */
+ * nearer than what is there; of two equal depths the lower id wins, so
+ * that the result does not depend on the order triangles come in. */
 static void raster_triangle(ctx *c, const double *a, const double *b, const double *d,
                             uint32_t id, int cull)
 {
     double area, inv, ax, ay, bx, by, dx, dy;
     int x0, x1, y0, y1;
-    double e1x, e1y, e2x, e2y, za, zb, zd;
+    double e1x, e1y, e2x, e2y, za, dzb, dzd;
     ax = a[0]; ay = a[1]; bx = b[0]; by = b[1]; dx = d[0]; dy = d[1];
     area = (bx - ax) * (dy - ay) - (by - ay) * (dx - ax);
     /* zero, NaN and infinite areas draw nothing */
@@ -579,8 +601,10 @@ static void raster_triangle(ctx *c, const double *a, const double *b, const doub
         return;
     if (!clamp_span(min3(ay, by, dy), max3(ay, by, dy), c->by0, c->by0 + c->bh, &y0, &y1))
         return;
-    za = a[2]; zb = b[2]; zd = d[2];
-    if (!isfinite(za) || !isfinite(zb) || !isfinite(zd)) return;
+    za = a[2];
+    if (!isfinite(za) || !isfinite(b[2]) || !isfinite(d[2])) return;
+    dzb = b[2] - za;
+    dzd = d[2] - za;
     inv = 1.0 / area;
     /* barycentric weights of corners b and d are affine in the sample
      * position; these are their derivatives */
@@ -589,18 +613,24 @@ static void raster_triangle(ctx *c, const double *a, const double *b, const doub
     e2x = -(by - ay) * inv;
     e2y = (bx - ax) * inv;
     for (int y = y0; y <= y1; ++y) {
-        double py = y + 0.5 - ay, px0 = x0 + 0.5 - ax;
-        double wb = e1x * px0 + e1y * py, wd = e2x * px0 + e2y * py;
+        double py = y + 0.5 - ay, wb0 = e1y * py, wd0 = e2y * py, lo = x0, hi = x1;
         float *zrow = c->z + (size_t)(y - c->by0) * (size_t)c->bw;
         uint32_t *irow = c->id + (size_t)(y - c->by0) * (size_t)c->bw;
-        for (int x = x0 - c->bx0; x <= x1 - c->bx0; ++x, wb += e1x, wd += e2x) {
+        /* the columns the three edge tests can pass, so that the loop
+         * below visits the triangle's span rather than its bounding box */
+        span_limit(e1x, wb0, ax, &lo, &hi);
+        span_limit(e2x, wd0, ax, &lo, &hi);
+        span_limit(-(e1x + e2x), 1.0 - wb0 - wd0, ax, &lo, &hi);
+        if (!(lo <= hi)) continue;
+        for (int x = (int)lo, i = (int)lo - c->bx0; x <= (int)hi; ++x, ++i) {
+            double px = x + 0.5 - ax, wb = e1x * px + wb0, wd = e2x * px + wd0;
             /* a small negative slack closes hairline cracks between
              * neighbours without visibly growing triangles */
             if (wb >= -1e-9 && wd >= -1e-9 && wb + wd <= 1.0 + 1e-9) {
-                float z = (float)(za + wb * (zb - za) + wd * (zd - za));
-                if (z < zrow[x]) {
-                    zrow[x] = z;
-                    irow[x] = id;
+                float z = (float)(za + wb * dzb + wd * dzd);
+                if (z < zrow[i] || (z == zrow[i] && id < irow[i] && z < FLT_MAX)) {
+                    zrow[i] = z;
+                    irow[i] = id;
                 }
             }
         }
@@ -725,15 +755,12 @@ static void prepare_triangle(const ctx *c, const view *v, uint32_t t, tri_shade 
     if (c->p->shading == MDC_SHADING_FLAT || !c->vnormal) light_rgb(c, v, ts, ts->nw, ts->flat);
 }
 
-/* Colour of one covered sample. */
-static void shade_sample(const ctx *c, const view *v, const tri_shade *ts, int x, int y,
-                         unsigned char *out)
+/* Colour of triangle ts at the sample position (sx, sy). */
+static void shade_at(const ctx *c, const view *v, const tri_shade *ts, double sx, double sy,
+                     unsigned char *out)
 {
-    const mdc_render_params *p = c->p;
     const double *s0 = ts->s0, *s1 = ts->s1, *s2 = ts->s2;
-    double sx = x + 0.5, sy = y + 0.5;
-
-    if (p->shading != MDC_SHADING_SMOOTH || !c->vnormal) {
+    if (c->p->shading != MDC_SHADING_SMOOTH || !c->vnormal) {
         memcpy(out, ts->flat, 3);
     } else {
         const uint32_t *f = ts->f;
@@ -765,17 +792,20 @@ static void shade_sample(const ctx *c, const view *v, const tri_shade *ts, int x
             light_rgb(c, v, ts, ts->nw, out);
     }
     out[3] = 255;
+}
 
-    if (p->wireframe && p->wire_rgba[3]) {
-        double hw = 0.5 * p->wire_width * c->k, dmin, a;
-        dmin = edge_distance(s0, s1, sx, sy);
-        a = edge_distance(s1, s2, sx, sy);
-        if (a < dmin) dmin = a;
-        a = edge_distance(s2, s0, sx, sy);
-        if (a < dmin) dmin = a;
-        a = hw + 0.5 - dmin;
-        if (a > 0.0) blend(out, p->wire_rgba, (a > 1.0 ? 1.0 : a) * p->wire_rgba[3] / 255.0);
-    }
+/* The wireframe over one sample of triangle ts. */
+static void wire_sample(const ctx *c, const tri_shade *ts, int x, int y, unsigned char *out)
+{
+    const mdc_render_params *p = c->p;
+    double sx = x + 0.5, sy = y + 0.5, hw = 0.5 * p->wire_width * c->k, dmin, a;
+    dmin = edge_distance(ts->s0, ts->s1, sx, sy);
+    a = edge_distance(ts->s1, ts->s2, sx, sy);
+    if (a < dmin) dmin = a;
+    a = edge_distance(ts->s2, ts->s0, sx, sy);
+    if (a < dmin) dmin = a;
+    a = hw + 0.5 - dmin;
+    if (a > 0.0) blend(out, p->wire_rgba, (a > 1.0 ? 1.0 : a) * p->wire_rgba[3] / 255.0);
 }
 
 static uint32_t color_key(const ctx *c, uint32_t t)
@@ -784,64 +814,138 @@ static uint32_t color_key(const ctx *c, uint32_t t)
     return (uint32_t)rgb[0] << 16 | (uint32_t)rgb[1] << 8 | rgb[2];
 }
 
-/* Whether the sample at buffer index i lies on an outline: next to the
- * background, in front of a depth jump, or (with face colours) next to
- * another colour. */
-static int on_outline(const ctx *c, const view *v, int bx, int by, int rs, int rb,
+/* Whether a covered sample lies on an outline: next to the background or
+ * in front of a depth jump (zmax: the largest depth key within rs samples
+ * along its row and column, FLT_MAX when one of them is background), or
+ * (with face colours) within rb samples of another colour. */
+static int on_outline(const ctx *c, const view *v, int bx, int by, float zmax, int rb,
                       double jump)
 {
-    static const int dir[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
     size_t i = (size_t)by * (size_t)c->bw + (size_t)bx;
-    uint32_t t = c->id[i], key = 0;
-    int colored = c->p->face_rgb || c->face_color;
-    int rmax = rs > rb ? rs : rb;
-    double dist = key_dist(v, c->z[i]);
-    if (colored) key = color_key(c, t);
-    for (int r = 1; r <= rmax; ++r)
-        for (int d = 0; d < 4; ++d) {
-            int nx = bx + dir[d][0] * r, ny = by + dir[d][1] * r;
-            size_t j;
-            uint32_t u;
-            if (nx < 0 || ny < 0 || nx >= c->bw || ny >= c->bh) continue;
-            j = (size_t)ny * (size_t)c->bw + (size_t)nx;
-            u = c->id[j];
-            if (r <= rs) {
-                if (u == NONE_ID) return 1;
-                if (key_dist(v, c->z[j]) - dist > jump) return 1;
-            }
-            if (r <= rb && colored && u != NONE_ID && u != t && color_key(c, u) != key)
-                return 1;
-        }
+    uint32_t t = c->id[i], key;
+    if (zmax == FLT_MAX || key_dist(v, zmax) - key_dist(v, c->z[i]) > jump) return 1;
+    if (!c->p->face_rgb && !c->face_color) return 0;
+    key = color_key(c, t);
+    for (int r = 1; r <= rb; ++r) {
+        uint32_t u[4] = {NONE_ID, NONE_ID, NONE_ID, NONE_ID};
+        if (bx + r < c->bw) u[0] = c->id[i + (size_t)r];
+        if (bx - r >= 0) u[1] = c->id[i - (size_t)r];
+        if (by + r < c->bh) u[2] = c->id[i + (size_t)r * (size_t)c->bw];
+        if (by - r >= 0) u[3] = c->id[i - (size_t)r * (size_t)c->bw];
+        for (int d = 0; d < 4; ++d)
+            if (u[d] != NONE_ID && u[d] != t && color_key(c, u[d]) != key) return 1;
+    }
     return 0;
 }
 
-static void shade_band(ctx *c, const view *v)
+/* zmax[x] for band row by: the largest depth key within rs samples of
+ * each sample along its row and its column, inside the band. Background
+ * holds FLT_MAX, above every depth a triangle writes. */
+static void row_zmax(const ctx *c, int by, int rs, float *zmax)
+{
+    int bw = c->bw;
+    const float *row = c->z + (size_t)by * (size_t)bw;
+    memcpy(zmax, row, (size_t)bw * sizeof *zmax);
+    for (int dy = -rs; dy <= rs; ++dy) {
+        const float *o;
+        if (dy == 0 || by + dy < 0 || by + dy >= c->bh) continue;
+        o = c->z + (size_t)(by + dy) * (size_t)bw;
+        for (int x = 0; x < bw; ++x) zmax[x] = o[x] > zmax[x] ? o[x] : zmax[x];
+    }
+    for (int dx = 1; dx <= rs && dx < bw; ++dx) {
+        for (int x = 0; x + dx < bw; ++x) zmax[x] = row[x + dx] > zmax[x] ? row[x + dx] : zmax[x];
+        for (int x = dx; x < bw; ++x) zmax[x] = row[x - dx] > zmax[x] ? row[x - dx] : zmax[x];
+    }
+}
+
+/* A small cache of prepared triangles: the pixels of a row meet the same
+ * few triangles again and again. What a slot holds does not depend on
+ * what it held before, so the picture does not depend on the cache. */
+#define TS_CACHE 8u
+
+static const tri_shade *cached_triangle(const ctx *c, const view *v, tri_shade *cache,
+                                        uint32_t t)
+{
+    tri_shade *ts = cache + (t & (TS_CACHE - 1u));
+    if (ts->t != t) prepare_triangle(c, v, t, ts);
+    return ts;
+}
+
+/* Shades the band's rows [sy0, sy1) (samples, multiples of k from the
+ * viewport's top): each triangle is shaded once per output pixel, at the
+ * centroid of the samples it covers there, and that colour goes to those
+ * samples; outlines and the wireframe are then applied per sample. With
+ * supersample 1 this is shading per sample. */
+static void shade_band(ctx *c, const view *v, int sy0, int sy1, float *zmax_rows)
 {
     const mdc_render_params *p = c->p;
-    int rs = 0, rb = 0;
+    int k = c->k, rs = 0, rb = 0;
+    int outlines = p->outlines && p->outline_rgba[3];
+    int wire = p->wireframe && p->wire_rgba[3];
     double jump = 0.04 * (v->dist_hi - v->dist_lo);
-    if (p->outlines) {
-        rs = (int)(0.9 * c->k + 0.5);
-        rb = (int)(0.35 * c->k + 0.5);
+    tri_shade cache[TS_CACHE];
+    if (outlines) {
+        rs = (int)(0.9 * k + 0.5);
+        rb = (int)(0.35 * k + 0.5);
         if (rs < 1) rs = 1;
         if (rb < 1) rb = 1;
     }
-    tri_shade ts;
-    ts.t = NONE_ID;
-    for (int by = 0; by < c->bh; ++by)
-        for (int bx = 0; bx < c->bw; ++bx) {
-            size_t i = (size_t)by * (size_t)c->bw + (size_t)bx;
-            unsigned char *o = c->rgba + 4 * i;
-            uint32_t t = c->id[i];
-            if (t == NONE_ID) {
-                memcpy(o, p->background, 4);
-                continue;
+    for (unsigned i = 0; i < TS_CACHE; ++i) cache[i].t = NONE_ID;
+    for (int sy = sy0; sy < sy1; sy += k) {
+        int by = sy - c->by0;
+        if (outlines)
+            for (int j = 0; j < k; ++j) row_zmax(c, by + j, rs, zmax_rows + (size_t)j * (size_t)c->bw);
+        for (int bx = 0; bx < c->bw; bx += k) {
+            /* the distinct triangles of this pixel's samples */
+            uint32_t gid[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
+            double gx[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE], gy[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
+            unsigned gn[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
+            unsigned char gc[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE][4];
+            unsigned char sg[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
+            int ng = 0;
+            for (int j = 0; j < k; ++j)
+                for (int i = 0; i < k; ++i) {
+                    uint32_t t = c->id[(size_t)(by + j) * (size_t)c->bw + (size_t)(bx + i)];
+                    int g = 0;
+                    if (t == NONE_ID) continue;
+                    while (g < ng && gid[g] != t) ++g;
+                    if (g == ng) {
+                        gid[g] = t;
+                        gx[g] = gy[g] = 0.0;
+                        gn[g] = 0;
+                        ++ng;
+                    }
+                    gx[g] += i;
+                    gy[g] += j;
+                    gn[g]++;
+                    sg[j * k + i] = (unsigned char)g;
+                }
+            for (int g = 0; g < ng; ++g) {
+                const tri_shade *ts = cached_triangle(c, v, cache, gid[g]);
+                double cx = c->bx0 + bx + 0.5 + gx[g] / gn[g];
+                double cy = sy + 0.5 + gy[g] / gn[g];
+                shade_at(c, v, ts, cx, cy, gc[g]);
             }
-            if (t != ts.t) prepare_triangle(c, v, t, &ts);
-            shade_sample(c, v, &ts, c->bx0 + bx, c->by0 + by, o);
-            if (p->outlines && p->outline_rgba[3] && on_outline(c, v, bx, by, rs, rb, jump))
-                blend(o, p->outline_rgba, p->outline_rgba[3] / 255.0);
+            for (int j = 0; j < k; ++j)
+                for (int i = 0; i < k; ++i) {
+                    size_t si = (size_t)(by + j) * (size_t)c->bw + (size_t)(bx + i);
+                    unsigned char *o = c->rgba + 4 * si;
+                    if (c->id[si] == NONE_ID) {
+                        memcpy(o, p->background, 4);
+                        continue;
+                    }
+                    memcpy(o, gc[sg[j * k + i]], 4);
+                    if (wire)
+                        wire_sample(c, cached_triangle(c, v, cache, c->id[si]), c->bx0 + bx + i,
+                                    sy + j, o);
+                    if (outlines &&
+                        on_outline(c, v, bx + i, by + j,
+                                   zmax_rows[(size_t)j * (size_t)c->bw + (size_t)(bx + i)], rb,
+                                   jump))
+                        blend(o, p->outline_rgba, p->outline_rgba[3] / 255.0);
+                }
         }
+    }
 }
 
 /* ---- overlay lines ---------------------------------------------------------- */
@@ -860,8 +964,9 @@ static void draw_segment(ctx *c, const view *v, const double *a, const double *b
         nx = -dy / len;
         ny = dx / len;
     }
+    /* the band's own rows only: the halo's are not shaded or output */
     if (!clamp_span((a[1] < b[1] ? a[1] : b[1]) - reach, (a[1] > b[1] ? a[1] : b[1]) + reach,
-                    c->by0, c->by0 + c->bh, &y0, &y1))
+                    c->cy0, c->cy1, &y0, &y1))
         return;
     for (int y = y0; y <= y1; ++y) {
         double yc = y + 0.5, lo, hi;
@@ -978,6 +1083,30 @@ static void ctx_free(ctx *c)
     mdc__free(&c->al, c->z);
     mdc__free(&c->al, c->id);
     mdc__free(&c->al, c->rgba);
+    mdc__free(&c->al, c->order);
+    mdc__free(&c->al, c->active);
+    mdc__free(&c->al, c->band_off);
+    mdc__free(&c->al, c->band_next);
+    mdc__free(&c->al, c->zmax_rows);
+}
+
+/* The bands [*b0, *b1] (of `rows` sample rows each, from the viewport's
+ * top, widened by the halo) that triangle f can touch in view v; 0 when it
+ * cannot touch the viewport at all. */
+static int tri_bands(const ctx *c, const view *v, size_t f, int rows, int halo, int nbands,
+                     int *b0, int *b1)
+{
+    const uint32_t *t = c->tri + 3 * f;
+    const double *a = c->scr + 3 * (size_t)t[0], *b = c->scr + 3 * (size_t)t[1],
+                 *d = c->scr + 3 * (size_t)t[2];
+    int x0, x1, y0, y1;
+    if (!clamp_span(min3(a[0], b[0], d[0]), max3(a[0], b[0], d[0]), v->vx0, v->vx1, &x0, &x1) ||
+        !clamp_span(min3(a[1], b[1], d[1]), max3(a[1], b[1], d[1]), v->vy0, v->vy1, &y0, &y1))
+        return 0;
+    *b0 = y0 - halo - v->vy0 < 0 ? 0 : (y0 - halo - v->vy0) / rows;
+    *b1 = (y1 + halo - v->vy0) / rows;
+    if (*b1 >= nbands) *b1 = nbands - 1;
+    return 1;
 }
 
 static void bbox_add(double *lo, double *hi, const double *q)
@@ -993,8 +1122,8 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
     const mdc_render_params *p = c->p;
     double lo[3] = {DBL_MAX, DBL_MAX, DBL_MAX}, hi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
     double half = 0.0, ext[3];
-    size_t n3, max_band_w = 0, band_cap;
-    int any = 0, halo;
+    size_t n3, max_band_w = 0, band_cap, max_bands;
+    int any = 0, halo, band_rows;
 
     c->k = (int)p->supersample;
     c->sw = p->width * p->supersample;
@@ -1115,10 +1244,19 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
         if (rows_out > p->height) rows_out = p->height;
         rows = rows_out * (size_t)c->k + 2 * (size_t)halo;
         if (!mdc__mul_ok(rows, max_band_w, &band_cap)) goto oom;
+        band_rows = (int)(rows_out * (size_t)c->k);
+        max_bands = (size_t)(c->sh / (uint32_t)band_rows) + 2;
         c->z = (float *)mdc__malloc_array(&c->al, band_cap, sizeof(float));
         c->id = (uint32_t *)mdc__malloc_array(&c->al, band_cap, sizeof(uint32_t));
         c->rgba = (unsigned char *)mdc__malloc_array(&c->al, band_cap, 4);
-        if (!c->z || !c->id || !c->rgba) goto oom;
+        c->order = (uint32_t *)mdc__malloc_array(&c->al, c->nf ? c->nf : 1, sizeof(uint32_t));
+        c->active = (uint32_t *)mdc__malloc_array(&c->al, c->nf ? c->nf : 1, sizeof(uint32_t));
+        c->band_off = (size_t *)mdc__malloc_array(&c->al, max_bands + 1, sizeof(size_t));
+        c->band_next = (size_t *)mdc__malloc_array(&c->al, max_bands, sizeof(size_t));
+        c->zmax_rows = (float *)mdc__malloc_array(&c->al, max_band_w, (size_t)c->k * sizeof(float));
+        if (!c->z || !c->id || !c->rgba || !c->order || !c->active || !c->band_off ||
+            !c->band_next || !c->zmax_rows)
+            goto oom;
 
         for (uint32_t y = 0; y < p->height; ++y) {
             unsigned char *row = pixels + (size_t)y * stride;
@@ -1126,30 +1264,55 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
         }
         for (uint32_t vi = 0; vi < p->views; ++vi) {
             view v;
+            int nbands, b0, b1;
+            size_t na = 0;
             memset(&v, 0, sizeof v);
             for (size_t i = 0; i < c->nv; ++i)
                 if (!c->vok[i]) c->scr[3 * i] = c->scr[3 * i + 1] = c->scr[3 * i + 2] = NAN;
             setup_view(c, &v, vi, ext);
-            for (int y0 = v.vy0; y0 < v.vy1; y0 += (int)(rows_out * (size_t)c->k)) {
-                int y1 = y0 + (int)(rows_out * (size_t)c->k);
-                size_t nb;
+            if (v.vx1 <= v.vx0 || v.vy1 <= v.vy0) continue;
+            /* Each triangle is listed under the first band it can touch
+             * (a counting sort, so triangles keep their order), and joins
+             * the active list there until its last band: a band visits the
+             * triangles that reach it, not all of them. */
+            nbands = (v.vy1 - v.vy0 + band_rows - 1) / band_rows;
+            memset(c->band_off, 0, ((size_t)nbands + 1) * sizeof *c->band_off);
+            for (size_t f = 0; f < c->nf; ++f)
+                if (tri_bands(c, &v, f, band_rows, halo, nbands, &b0, &b1)) c->band_off[b0 + 1]++;
+            for (int b = 0; b < nbands; ++b) {
+                c->band_off[b + 1] += c->band_off[b];
+                c->band_next[b] = c->band_off[b];
+            }
+            for (size_t f = 0; f < c->nf; ++f)
+                if (tri_bands(c, &v, f, band_rows, halo, nbands, &b0, &b1))
+                    c->order[c->band_next[b0]++] = (uint32_t)f;
+            for (int b = 0; b < nbands; ++b) {
+                int y0 = v.vy0 + b * band_rows, y1 = y0 + band_rows;
+                size_t nb, keep = 0;
                 if (y1 > v.vy1) y1 = v.vy1;
                 c->bx0 = v.vx0;
                 c->bw = v.vx1 - v.vx0;
                 c->by0 = y0 - halo < v.vy0 ? v.vy0 : y0 - halo;
                 c->bh = (y1 + halo > v.vy1 ? v.vy1 : y1 + halo) - c->by0;
-                if (c->bw <= 0 || c->bh <= 0) continue;
+                c->cy0 = y0;
+                c->cy1 = y1;
                 nb = (size_t)c->bw * (size_t)c->bh;
                 for (size_t i = 0; i < nb; ++i) {
                     c->z[i] = FLT_MAX;
                     c->id[i] = NONE_ID;
                 }
-                for (size_t f = 0; f < c->nf; ++f) {
-                    const uint32_t *t = c->tri + 3 * f;
+                for (size_t i = c->band_off[b]; i < c->band_off[b + 1]; ++i)
+                    c->active[na++] = c->order[i];
+                for (size_t i = 0; i < na; ++i) {
+                    uint32_t f = c->active[i];
+                    const uint32_t *t = c->tri + 3 * (size_t)f;
                     raster_triangle(c, c->scr + 3 * (size_t)t[0], c->scr + 3 * (size_t)t[1],
-                                    c->scr + 3 * (size_t)t[2], (uint32_t)f, p->cull_backfaces);
+                                    c->scr + 3 * (size_t)t[2], f, p->cull_backfaces);
+                    if (tri_bands(c, &v, f, band_rows, halo, nbands, &b0, &b1) && b1 > b)
+                        c->active[keep++] = f;
                 }
-                shade_band(c, &v);
+                na = keep;
+                shade_band(c, &v, y0, y1, c->zmax_rows);
                 if (p->line_segment_count) draw_lines(c, &v);
                 downsample(c, y0, y1, pixels, stride);
             }
