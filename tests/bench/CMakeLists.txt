@@ -40,3 +40,16 @@ if(MDC_MESHOPT_INCLUDE AND MDC_MESHOPT_LIB)
 else()
   message(STATUS "meshoptimizer not found: bench_meshopt is not built")
 endif()
+
+# ---- the PNG writer against zlib (issue 18), zlib when it is there
+# (Debian: zlib1g-dev); the benchmark alone links it, never the library ----
+mdc_add_bench(png)
+target_compile_definitions(bench_png PRIVATE MDC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(bench_png PRIVATE ${MDC_WARNINGS})
+find_package(ZLIB QUIET)
+if(ZLIB_FOUND)
+  target_compile_definitions(bench_png PRIVATE MDC_BENCH_ZLIB=1)
+  target_link_libraries(bench_png PRIVATE ZLIB::ZLIB)
+else()
+  message(STATUS "zlib not found: bench_png compares with no zlib rows")
+endif()

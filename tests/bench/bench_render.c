@@ -1,6 +1,15 @@
-/* Renderer benchmark: a procedurally tessellated torus of about 1M
- * triangles rendered at 1024x1024, median of 5 runs, plus the PNG encoding
- * of the result. Usage: bench_render [triangles] [size] [supersample]. */
+/* Renderer benchmark. Two uses:
+ *
+ *   bench_render [triangles] [size] [supersample]
+ *     a procedurally tessellated torus of about 1M triangles rendered at
+ *     1024x1024, median of 5 runs, plus the PNG encoding of the result;
+ *   bench_render --mesh MESH [WxH] [runs]
+ *     the picture `meshdecomp MESH --render OUT.png` draws (decomposed,
+ *     labels recoloured, supersample 3, outlines; 1024x768 by default):
+ *     medians of `runs` (default 11) renders and PNG encodes (level 6),
+ *     after one untimed warm-up of each. */
+#include "bench_picture.h"
+
 #include <meshdecomp/meshdecomp_experimental.h>
 
 #include <math.h>
@@ -29,9 +38,56 @@ static int count_sink(void *user, const void *data, size_t size)
     return 0;
 }
 
+static int bench_mesh_picture(int argc, char **argv)
+{
+    uint32_t w = 1024, h = 768;
+    int runs = argc > 4 ? atoi(argv[4]) : 11;
+    bench_picture bp;
+    char label[256];
+    double *rt, *pt;
+    size_t bytes = 0;
+    mdc_image img;
+    mdc_diag d;
+    if (argc < 3) return 2;
+    if (argc > 3 && sscanf(argv[3], "%ux%u", &w, &h) != 2) return 2;
+    if (runs < 1) runs = 1;
+    if (!bench_picture_load(&bp, argv[2], w, h, label, sizeof label)) {
+        fprintf(stderr, "bench_render: cannot load %s\n", argv[2]);
+        return 1;
+    }
+    rt = (double *)malloc((size_t)runs * sizeof *rt);
+    pt = (double *)malloc((size_t)runs * sizeof *pt);
+    if (!rt || !pt) return 1;
+    for (int r = -1; r < runs; ++r) {
+        double t0 = bench_now();
+        if (bench_picture_render(&bp, &img, &d) != MDC_OK) {
+            fprintf(stderr, "render: %s\n", d.message);
+            return 1;
+        }
+        if (r >= 0) rt[r] = bench_now() - t0;
+        bytes = 0;
+        t0 = bench_now();
+        if (mdc_png_write(img.pixels, img.width, img.height, img.stride, 4, NULL, count_sink,
+                          &bytes, &d) != MDC_OK)
+            return 1;
+        if (r >= 0) pt[r] = bench_now() - t0;
+        mdc_image_free(&img);
+    }
+    printf("%s at %ux%u (decompose %.3f s): render median %.4f s, png median %.4f s (%zu bytes), "
+           "%d runs\n",
+           label, (unsigned)w, (unsigned)h, bp.decompose_seconds, bench_median(rt, runs),
+           bench_median(pt, runs), bytes, runs);
+    free(rt);
+    free(pt);
+    bench_picture_free(&bp);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
-    size_t want = argc > 1 ? (size_t)strtoul(argv[1], NULL, 10) : 1000000;
+    size_t want;
+    if (argc > 1 && strcmp(argv[1], "--mesh") == 0) return bench_mesh_picture(argc, argv);
+    want = argc > 1 ? (size_t)strtoul(argv[1], NULL, 10) : 1000000;
     uint32_t size = argc > 2 ? (uint32_t)strtoul(argv[2], NULL, 10) : 1024;
     uint32_t ss = argc > 3 ? (uint32_t)strtoul(argv[3], NULL, 10) : 1;
     /* a torus grid of nu x nv quads, nu = 2 nv, gives 2 nu nv triangles */
