@@ -80,6 +80,11 @@ set(MDC_SOURCES
   src/decompose.c
   src/render.c
   src/png.c
+  # collision (paper sec. 7): volumes, builders, traversal, triangle test
+  src/collide/volumes.c
+  src/collide/build.c
+  src/collide/traverse.c
+  src/collide/tritri.c
 )
 
 add_library(meshdecomp_objects OBJECT ${MDC_SOURCES})

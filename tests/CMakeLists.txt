@@ -100,6 +100,9 @@ mdc_add_test(decompose TIMEOUT 900)
 mdc_add_test(metrics)
 add_subdirectory(quality)
 
+# ---- collision (paper sec. 7) ----
+mdc_add_test(collide)
+
 # ---- pictures ----
 mdc_add_test(png)
 mdc_add_test(render)

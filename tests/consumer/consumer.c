@@ -3,6 +3,7 @@
  * tetrahedra joined by an edge-sharing strip would be too small to cut, so
  * it only checks that the pipeline runs), decomposes it and prints the
  * component count. Exit status 0 on success. */
+#include <meshdecomp/collide.h>
 #include <meshdecomp/meshdecomp.h>
 
 #include <stdio.h>
@@ -34,6 +35,22 @@ int main(void)
     printf("libmeshdecomp %s: %zu component(s), %s\n", mdc_version_string(),
            mdc_decomp_component_count(d), mdc_status_string(MDC_OK));
     if (mdc_decomp_component_count(d) < 1 || mdc_decomp_face_labels(d) == NULL) return 1;
+    {
+        /* collide.h: the cube touches itself */
+        static const double at[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+        mdc_bvh *h = NULL;
+        mdc_bvh_result *r = NULL;
+        size_t n = 0;
+        if (mdc_bvh_build(m, NULL, NULL, &h, &diag) != MDC_OK || mdc_bvh_result_create(NULL, &r) != MDC_OK ||
+            mdc_bvh_collide(h, at, h, at, MDC_COLLIDE_FIRST, r, &diag) != MDC_OK) {
+            fprintf(stderr, "bvh: %s\n", diag.message);
+            return 1;
+        }
+        mdc_bvh_result_contacts(r, &n);
+        mdc_bvh_result_free(r);
+        mdc_bvh_free(h);
+        if (n != 1) return 1;
+    }
     mdc_decomp_free(d);
     mdc_mesh_free(m);
     return 0;

@@ -21,7 +21,7 @@ set(PREFIX ${WORK_DIR}/stage)
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${PREFIX})
 
 # what the install must contain
-foreach(f include/meshdecomp/meshdecomp.h include/meshdecomp/meshdecomp_experimental.h)
+foreach(f include/meshdecomp/meshdecomp.h include/meshdecomp/meshdecomp_experimental.h include/meshdecomp/collide.h)
   if(NOT EXISTS ${PREFIX}/${f})
     message(FATAL_ERROR "install lacks ${f}")
   endif()
