@@ -53,3 +53,11 @@ if(ZLIB_FOUND)
 else()
   message(STATUS "zlib not found: bench_png compares with no zlib rows")
 endif()
+
+# ---- collision scenarios (issue 17, docs/collision.md) ----
+add_executable(collidebench collidebench.c)
+target_link_libraries(collidebench PRIVATE meshdecomp_static)
+target_compile_options(collidebench PRIVATE ${MDC_WARNINGS})
+if(MDC_LIBM)
+  target_link_libraries(collidebench PRIVATE m)
+endif()
