@@ -7,11 +7,15 @@
  *    metrics) all read the same;
  *  - a long tube decomposes in a thread with a small stack (no recursion
  *    whose depth grows with the input).
+ *  - threads querying the same BVHs at once (collide.h) each get what one
+ *    thread gets alone.
  * Built with -DMDC_SANITIZE=thread (clang) in .ci/run, where
  * ThreadSanitizer must report nothing. C11 <threads.h> where the C library
  * has it; the small stack needs POSIX threads (C11 threads cannot size a
  * stack), which this test only uses. */
 #include "robust_common.h"
+
+#include "meshdecomp/collide.h"
 
 /* ThreadSanitizer (clang 14, glibc 2.36) intercepts pthread_create but not
  * thrd_create, whose threads then crash on their first instrumented call:
@@ -316,6 +320,97 @@ TEST(threads_read_one_finished_handle)
     mdc_shape_free(sh);
 }
 
+/* ---- collision queries on shared BVHs ------------------------------------------- */
+
+enum { BVH_QUERIES = 24 };
+
+typedef struct bvh_job {
+    const mdc_bvh *h[2];
+    const double (*x)[12];
+    const size_t (*want)[2];
+    int ok;
+} bvh_job;
+
+/* Query q places the two copies at x[2q] and x[2q+1]. */
+static void bvh_placements(double (*x)[12])
+{
+    for (int q = 0; q < 2 * BVH_QUERIES; ++q) {
+        double a = 0.37 * q, c = cos(a), s = sin(a);
+        double r[12] = {c, -s, 0, 0.02 * (q % 7), s, c, 0, 0.015 * (q % 5), 0, 0, 1, 0.01 * (q % 3)};
+        memcpy(x[q], r, sizeof r);
+    }
+}
+
+static int bvh_worker(void *arg)
+{
+    bvh_job *j = (bvh_job *)arg;
+    mdc_bvh_result *r = NULL;
+    j->ok = mdc_bvh_result_create(NULL, &r) == MDC_OK;
+    for (int round = 0; round < 3 && j->ok; ++round)
+        for (int q = 0; q < BVH_QUERIES; ++q)
+            for (int k = 0; k < 2; ++k) {
+                size_t n = 0;
+                if (mdc_bvh_collide(j->h[k], j->x[2 * q], j->h[k], j->x[2 * q + 1], MDC_COLLIDE_ALL, r, NULL) !=
+                    MDC_OK)
+                    j->ok = 0;
+                mdc_bvh_result_contacts(r, &n);
+                if (n != j->want[q][k]) j->ok = 0;
+            }
+    mdc_bvh_result_free(r);
+    return 0;
+}
+
+TEST(threads_query_shared_bvhs)
+{
+    enum { N = 4 };
+    mdc_shape *sh = rb_shape("hand", 2000);
+    mdc_mesh *m = NULL;
+    mdc_decomp *d = NULL;
+    mdc_bvh *h[2] = {NULL, NULL};
+    mdc_bvh_params bp;
+    mdc_bvh_result *r = NULL;
+    double x[2 * BVH_QUERIES][12];
+    size_t want[BVH_QUERIES][2], hits = 0;
+    bvh_job jobs[N];
+    job_thread th[N];
+    ASSERT_TRUE(sh != NULL);
+    ASSERT_STATUS(mdc_mesh_create(sh->positions, MDC_FLOAT64, sh->vertex_count, 0, sh->triangles, sh->triangle_count,
+                                  NULL, &m, NULL),
+                  MDC_OK);
+    ASSERT_STATUS(mdc_decompose(m, NULL, &d, NULL), MDC_OK);
+    MDC_BVH_PARAMS_INIT(&bp);
+    bp.top = MDC_BVH_COMPONENTS;
+    ASSERT_STATUS(mdc_bvh_build(m, d, &bp, &h[0], NULL), MDC_OK);
+    MDC_BVH_PARAMS_INIT(&bp);
+    bp.kind = MDC_BV_KDOP18;
+    ASSERT_STATUS(mdc_bvh_build(m, NULL, &bp, &h[1], NULL), MDC_OK);
+    bvh_placements(x);
+    ASSERT_STATUS(mdc_bvh_result_create(NULL, &r), MDC_OK);
+    for (int q = 0; q < BVH_QUERIES; ++q)
+        for (int k = 0; k < 2; ++k) {
+            ASSERT_STATUS(mdc_bvh_collide(h[k], x[2 * q], h[k], x[2 * q + 1], MDC_COLLIDE_ALL, r, NULL), MDC_OK);
+            mdc_bvh_result_contacts(r, &want[q][k]);
+            hits += want[q][k] ? 1 : 0;
+        }
+    mdc_bvh_result_free(r);
+    ASSERT_GE(hits, 4);
+    for (int i = 0; i < N; ++i) {
+        jobs[i].h[0] = h[0];
+        jobs[i].h[1] = h[1];
+        jobs[i].x = (const double(*)[12])x;
+        jobs[i].want = (const size_t(*)[2])want;
+        jobs[i].ok = 0;
+    }
+    for (int i = 0; i < N; ++i) ASSERT_TRUE(job_start(&th[i], bvh_worker, &jobs[i]));
+    for (int i = 0; i < N; ++i) ASSERT_EQ(job_join(&th[i]), 0);
+    for (int i = 0; i < N; ++i) ASSERT_TRUE(jobs[i].ok);
+    mdc_bvh_free(h[0]);
+    mdc_bvh_free(h[1]);
+    mdc_decomp_free(d);
+    mdc_mesh_free(m);
+    mdc_shape_free(sh);
+}
+
 /* ---- a long input on a small stack ---------------------------------------------- */
 
 #if HAVE_PTHREADS
@@ -395,6 +490,7 @@ int main(int argc, char **argv)
 #endif
     RUN_DEFAULT(threads_decompose_different_meshes_at_once);
     RUN_DEFAULT(threads_read_one_finished_handle);
+    RUN_DEFAULT(threads_query_shared_bvhs);
     RUN_DEFAULT(long_tube_on_a_small_stack);
     return TEST_FINISH();
 }
