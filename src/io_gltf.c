@@ -254,7 +254,7 @@ static mdc_status finish(jtext *j, int glb, uint64_t bin_length, emit_fn emit, v
     }
     if (glb) {
         js(j, bin_length ? "}]}" : "}");
-        while (j->b.size % 4) js(j, " "); /* the JSON chunk is padded with spaces */
+        jput(j, "   ", (4 - j->b.size % 4) % 4); /* the JSON chunk is padded with spaces */
     }
     if (j->failed) return mdc__fail_simple(diag, MDC_ERROR_OUT_OF_MEMORY, "out of memory for the glTF JSON");
     if (glb) {

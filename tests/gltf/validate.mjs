@@ -1,10 +1,20 @@
-// Runs the Khronos glTF validator (npm package gltf-validator) on each file
-// named on the command line and prints one line per file: its counts of
-// errors, warnings, infos and hints, and the messages of every error and
-// warning. Exits 0 when no file has an error or a warning, 1 otherwise, and
-// 77 (ctest's skip) when the package is not installed (.ci/run installs it
-// with `npm ci --prefix tests/gltf`).
-import { readFile } from 'node:fs/promises';
+// Runs the Khronos glTF validator (npm package gltf-validator) on glTF
+// files and prints one line per file: its counts of errors, warnings, infos
+// and hints, and the messages of every error and warning. Exits 0 when no
+// file has an error or a warning, 1 otherwise, and 77 (ctest's skip) when
+// the package is not installed (.ci/run installs it with
+// `npm ci --prefix tests/gltf`).
+//
+//   node validate.mjs FILE...
+//   node validate.mjs --emit TEST_GLTF DIR [DRAGON.obj.gz]
+//     runs `TEST_GLTF --emit DIR [DIR/dragon.obj]` (the bundled meshes, a
+//     one-triangle mesh, an empty decomposition, a mesh past 65,535
+//     vertices, and the dragon when its file is there, gunzipped first),
+//     then validates every .glb and .gltf in DIR.
+import { readFile, readdir, mkdir, writeFile, rm } from 'node:fs/promises';
+import { existsSync } from 'node:fs';
+import { execFileSync } from 'node:child_process';
+import { gunzipSync } from 'node:zlib';
 import { createRequire } from 'node:module';
 import path from 'node:path';
 
@@ -17,7 +27,22 @@ try {
   process.exit(77);
 }
 
-const files = process.argv.slice(2);
+let files = process.argv.slice(2);
+if (files[0] === '--emit') {
+  const [, bin, dir, gz] = files;
+  await rm(dir, { recursive: true, force: true });
+  await mkdir(dir, { recursive: true });
+  const args = ['--emit', dir];
+  if (gz && existsSync(gz)) {
+    const obj = path.join(dir, 'dragon.obj');
+    await writeFile(obj, gunzipSync(await readFile(gz)));
+    args.push(obj);
+  } else if (gz) {
+    console.log(`(no ${gz}: the dragon is left out)`);
+  }
+  execFileSync(bin, args, { stdio: 'inherit' });
+  files = (await readdir(dir)).filter((f) => /\.(glb|gltf)$/.test(f)).sort().map((f) => path.join(dir, f));
+}
 if (files.length === 0) {
   console.error('usage: node validate.mjs FILE.glb|FILE.gltf ...');
   process.exit(2);
