@@ -64,6 +64,23 @@ endif()
 
 # ---- files in and out ----
 mdc_add_test(io)
+# glTF (issue 20): the round trip through the test's own small reader, and
+# the Khronos validator on every file written (tests/gltf/validate.mjs;
+# exit 77, a skip, without node or the npm package). The dragon, from the
+# shared data, only in Release builds: it costs a decomposition.
+mdc_add_test(gltf)
+find_program(MDC_NODE node)
+if(MDC_NODE)
+  set(_mdc_dragon "")
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    set(_mdc_dragon "${MDC_SHARED_DIR}/data/meshes/dragon_vrip.obj.gz")
+  endif()
+  add_test(NAME gltf_validator COMMAND ${MDC_NODE} ${PROJECT_SOURCE_DIR}/tests/gltf/validate.mjs
+    --emit $<TARGET_FILE:test_gltf> ${CMAKE_CURRENT_BINARY_DIR}/gltf_files ${_mdc_dragon})
+else()
+  add_test(NAME gltf_validator COMMAND test_gltf --no-node)
+endif()
+set_tests_properties(gltf_validator PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 # Hostile inputs (issue 7): meshinfo --json on every file of our manifest
 # and of the shared one, each checked against its expected outcome. Once
 # the decomposer's command-line program exists (target meshdecomp_cli), it
