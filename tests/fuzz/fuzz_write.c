@@ -12,7 +12,10 @@
  *  - labels where the format carries them (OBJ groups, PLY "label").
  * Some runs refuse one allocation or make the sink refuse a write: the
  * writer must then fail with out of memory or an I/O error and leak
- * nothing. */
+ * nothing. glTF, which the library does not read, is checked for its
+ * container (the GLB header and chunk lengths, a .gltf that is one JSON
+ * object), for the same bytes on a second write, and for the same
+ * failures; tests/test_gltf.c reads it back. */
 #include "fuzz_common.h"
 #include "io.h"
 
@@ -230,6 +233,65 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             FZ_CHECK(st == MDC_OK || st == MDC_ERROR_OUT_OF_MEMORY);
             if (st == MDC_OK) FZ_CHECK(other.size == sk.size && memcmp(other.data, sk.data, sk.size) == 0);
             else FZ_CHECK(fa.failed);
+            FZ_CHECK(fa.live == live);
+            fa.fail_at = -1;
+            fa.failed = 0;
+            free(other.data);
+        }
+        free(sk.data);
+    }
+    for (int f = MDC_FORMAT_GLB; f <= MDC_FORMAT_GLTF; ++f) {
+        fz_sink sk, again;
+        mdc_diag d;
+        mdc_status st;
+        memset(&sk, 0, sizeof sk);
+        memset(&again, 0, sizeof again);
+        sk.fail_at = again.fail_at = -1;
+        wp.up_axis = (int)(flags >> 6) % 3;
+        st = mdc_mesh_write(m, (mdc_format)f, labels, &wp, fz_sink_write, &sk, &d);
+        fz_check_diag(&d, st);
+        if (beyond_float) {
+            FZ_CHECK(st == MDC_ERROR_INVALID_ARGUMENT && sk.size == 0);
+            free(sk.data);
+            continue;
+        }
+        FZ_CHECK(st == MDC_OK);
+        if (f == MDC_FORMAT_GLB) {
+            const unsigned char *g = sk.data;
+            uint32_t jl;
+            FZ_CHECK(sk.size >= 20 && memcmp(g, "glTF", 4) == 0);
+            FZ_CHECK((uint32_t)(g[8] | g[9] << 8 | g[10] << 16 | (uint32_t)g[11] << 24) == sk.size);
+            jl = (uint32_t)(g[12] | g[13] << 8 | g[14] << 16 | (uint32_t)g[15] << 24);
+            FZ_CHECK(jl % 4 == 0 && 20 + (size_t)jl <= sk.size && memcmp(g + 16, "JSON", 4) == 0);
+            if (20 + (size_t)jl < sk.size) {
+                const unsigned char *c = g + 20 + jl;
+                FZ_CHECK(sk.size - 20 - jl >= 8 && memcmp(c + 4, "BIN", 4) == 0);
+                FZ_CHECK((size_t)(c[0] | c[1] << 8 | c[2] << 16 | (uint32_t)c[3] << 24) + 28 + jl == sk.size);
+            }
+        } else {
+            FZ_CHECK(sk.size > 2 && sk.data[0] == '{' && sk.data[sk.size - 2] == '}' && sk.data[sk.size - 1] == '\n');
+        }
+        FZ_CHECK(mdc_mesh_write(m, (mdc_format)f, labels, &wp, fz_sink_write, &again, &d) == MDC_OK);
+        FZ_CHECK(again.size == sk.size && memcmp(again.data, sk.data, sk.size) == 0);
+        free(again.data);
+        if (lmode & 0x80) {
+            fz_sink bad;
+            memset(&bad, 0, sizeof bad);
+            bad.fail_at = sk.calls ? (long)(fz_u8(&b) % sk.calls) : 0;
+            FZ_CHECK(mdc_mesh_write(m, (mdc_format)f, labels, &wp, fz_sink_write, &bad, &d) == MDC_ERROR_IO);
+            free(bad.data);
+        }
+        if (lmode & 0x40) {
+            fz_sink other;
+            const long before = fa.count, live = fa.live;
+            memset(&other, 0, sizeof other);
+            other.fail_at = -1;
+            fa.fail_at = before + fz_u8(&b) % 8;
+            st = mdc_mesh_write(m, (mdc_format)f, labels, &wp, fz_sink_write, &other, &d);
+            fz_check_diag(&d, st);
+            FZ_CHECK(st == MDC_OK || st == MDC_ERROR_OUT_OF_MEMORY);
+            if (st == MDC_OK) FZ_CHECK(other.size == sk.size && memcmp(other.data, sk.data, sk.size) == 0);
+            else FZ_CHECK(fa.failed && other.size == 0);
             FZ_CHECK(fa.live == live);
             fa.fail_at = -1;
             fa.failed = 0;
