@@ -22,6 +22,8 @@ endif()
 mdc_add_example(segcompare)
 mdc_add_example(meshinfo)
 mdc_add_example(mkshape)
+# top-down against component-guided BVHs (collide.h)
+mdc_add_example(bvhstats)
 
 # meshinfo --render draws through the support library.
 target_link_libraries(meshinfo PRIVATE mdc_examples_support)

@@ -11,7 +11,7 @@
 
 set(MDC_FUZZ_TARGETS
   read_obj read_off read_ply read_stl read_seg read_auto read_all
-  mesh_create decompose write metrics render)
+  mesh_create decompose write metrics render collide)
 
 if(MDC_BUILD_FUZZERS)
   if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
