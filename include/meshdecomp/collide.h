@@ -95,7 +95,9 @@ typedef struct mdc_bvh_stats {
     double root_volume;
 } mdc_bvh_stats;
 
-/* Fills *stats. Fails with MDC_ERROR_INVALID_ARGUMENT (NULL) or
+/* Fills *stats. For the 18-DOP the volume sum is computed here, a
+ * half-space intersection per node (about 10 us each): call it once, not
+ * per query. Fails with MDC_ERROR_INVALID_ARGUMENT (NULL) or
  * MDC_ERROR_STRUCT_SIZE (stats->struct_size unknown). */
 MDC_API mdc_status mdc_bvh_get_stats(const mdc_bvh *bvh, mdc_bvh_stats *stats);
 

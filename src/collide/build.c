@@ -423,7 +423,9 @@ static mdc_status layout(builder *b, uint32_t root, mdc_bvh *h)
             o->count = cnt;
         }
         h->stats.nodes++;
-        h->stats.volume_sum += node_volume(b, n);
+        /* the 18-DOP's polytope volumes cost more than the build itself:
+         * mdc_bvh_get_stats computes them when asked */
+        if (b->kind != MDC_BV_KDOP18) h->stats.volume_sum += node_volume(b, n);
         if (it.depth > h->stats.depth) h->stats.depth = it.depth;
         if (leaf) {
             h->stats.leaves++;
@@ -700,6 +702,11 @@ mdc_status mdc_bvh_get_stats(const mdc_bvh *h, mdc_bvh_stats *out)
     n = out->struct_size;
     if (n < sizeof(size_t) || n > sizeof full) return MDC_ERROR_STRUCT_SIZE;
     full = h->stats;
+    if (h->kind == MDC_BV_KDOP18) {
+        const mdc__kdop_node *k = (const mdc__kdop_node *)h->nodes;
+        full.volume_sum = 0.0;
+        for (size_t i = 0; i < h->nnodes; ++i) full.volume_sum += mdc__kdop_volume(k[i].lo, k[i].hi, 9);
+    }
     full.struct_size = n;
     memcpy(out, &full, n);
     return MDC_OK;
