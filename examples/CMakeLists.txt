@@ -11,7 +11,18 @@ endfunction()
 # Support code the examples share: SVG profile plots, PNG pictures of
 # meshes, --view/--size parsing. Use with
 # target_link_libraries(NAME PRIVATE mdc_examples_support).
-add_library(mdc_examples_support STATIC support/plot.c support/picture.c)
+# The page of meshdecomp --html: support/viewer.html is built into the
+# program as a C array (support/embed.cmake), so the page's source stays an
+# ordinary HTML file.
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/viewer_page.c
+  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/support/viewer.html
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/viewer_page.c -DNAME=mdx_viewer_page
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/support/embed.cmake
+  DEPENDS support/viewer.html support/embed.cmake
+  COMMENT "Embedding the viewer page")
+add_library(mdc_examples_support STATIC support/plot.c support/picture.c support/viewer.c
+            ${CMAKE_CURRENT_BINARY_DIR}/viewer_page.c)
 target_include_directories(mdc_examples_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_options(mdc_examples_support PRIVATE ${MDC_WARNINGS})
 target_link_libraries(mdc_examples_support PUBLIC meshdecomp)

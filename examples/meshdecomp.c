@@ -22,6 +22,7 @@
 #include "meshdecomp/meshdecomp_experimental.h"
 #include "picture.h"
 #include "plot.h"
+#include "viewer.h"
 
 #include <errno.h>
 #include <math.h>
@@ -74,6 +75,7 @@ typedef struct options {
     const char *out_profile;
     const char *out_plot;
     const char *out_render;
+    const char *out_html;
     mdx_render_options render;
     int skeleton_overlay;
     int color_by;
@@ -92,6 +94,7 @@ enum {
     OPT_PROFILE,
     OPT_PLOT,
     OPT_RENDER,
+    OPT_HTML,
     OPT_VIEW,
     OPT_SIZE,
     OPT_VIEWS,
@@ -143,6 +146,9 @@ static const option_row option_table[] = {
     {"--plot", "OUT.svg", OPT_PLOT, "F(t) of each branch with its critical points and H(t)"},
     {NULL, NULL, OPT_HEADING, "Pictures:"},
     {"--render", "OUT.png", OPT_RENDER, "a picture of the input, coloured as --color-by says"},
+    {"--html", "OUT.html", OPT_HTML,
+     "one self-contained page that shows the parts in a browser, offline: turn, zoom, point at a part, "
+     "hide it or show it alone, show the skeleton"},
     {"--color-by", "KIND", OPT_COLOR_BY,
      "component (default), branch (the branch whose ATL holds each face; one more colour for the "
      "faces of skeleton edges in no branch) or none"},
@@ -353,6 +359,7 @@ static int apply_option(options *o, const option_row *row, const char *v)
     case OPT_PROFILE: o->out_profile = v; return 0;
     case OPT_PLOT: o->out_plot = v; return 0;
     case OPT_RENDER: o->out_render = v; return 0;
+    case OPT_HTML: o->out_html = v; return 0;
     case OPT_OVERLAY: o->skeleton_overlay = 1; return 0;
     case OPT_SPLIT: o->decomp.split_cut_triangles = 1; return 0;
     case OPT_NO_CLEANUP: o->mesh.cleanup = 0; return 0;
@@ -482,6 +489,7 @@ static int check_outputs(const options *o)
     } need[] = {
         {o->out_mesh, "-o", MDC_STAGE_COMPONENTS},
         {o->out_seg, "--seg", MDC_STAGE_COMPONENTS},
+        {o->out_html, "--html", MDC_STAGE_COMPONENTS},
         {o->out_profile, "--profile", MDC_STAGE_SWEEP},
         {o->out_plot, "--plot", MDC_STAGE_SWEEP},
         {o->out_render && o->color_by == COLOR_COMPONENT ? o->out_render : NULL, "--render --color-by component",
@@ -1077,6 +1085,44 @@ static void print_summary(const run *r, double total)
     printf(", total %.3f\n", total);
 }
 
+/* ---- --html -------------------------------------------------------------- */
+
+/* The page shows what -o writes: the split mesh with --split-cut-triangles. */
+static int write_html(run *r, const char *path)
+{
+    const mdc_mesh *m = r->mesh;
+    mdc_mesh *cut = NULL;
+    uint32_t *labels = NULL;
+    const uint32_t *use;
+    mdc_split_mesh sm;
+    char err[512];
+    int bad;
+    sm.struct_size = sizeof sm;
+    if (mdc_decomp_get_split_mesh(r->decomp, &sm) == MDC_OK) {
+        mdc_mesh_params mp;
+        mdc_diag d;
+        mdc_status st;
+        MDC_MESH_PARAMS_INIT(&mp);
+        mp.cleanup = 0;
+        st = mdc_mesh_create(sm.positions, MDC_FLOAT64, sm.vertex_count, 0, sm.triangles, sm.triangle_count, &mp,
+                             &cut, &d);
+        if (st != MDC_OK) return fail_diag(r, path, st, &d);
+        m = cut;
+        use = sm.labels;
+    } else {
+        const uint32_t *in = mdc_decomp_face_labels(r->decomp), *map = mdc_mesh_face_map(m);
+        size_t nf = mdc_mesh_triangle_count(m);
+        labels = (uint32_t *)malloc((nf ? nf : 1) * sizeof *labels);
+        if (!labels) return fail(r, EXIT_BAD_INPUT, "%s: out of memory", path);
+        for (size_t t = 0; t < nf; ++t) labels[t] = in[map[t]];
+        use = labels;
+    }
+    bad = mdx_viewer_write_html(path, m, use, r->decomp, r->o->input, r->o->render.up_axis, err, sizeof err);
+    free(labels);
+    mdc_mesh_free(cut);
+    return bad ? fail_support(r, path, err) : 0;
+}
+
 /* ---- main ---------------------------------------------------------------- */
 
 /* Every requested output, JSON last so that it can time the others. */
@@ -1093,6 +1139,7 @@ static int write_outputs(run *r)
         {o->out_profile, write_profile},
         {o->out_plot, write_plot},
         {o->out_render, write_render},
+        {o->out_html, write_html},
     };
     double t0 = now_seconds();
     for (size_t i = 0; i < sizeof out / sizeof out[0]; ++i) {
@@ -1106,7 +1153,8 @@ static int write_outputs(run *r)
     }
     r->t_outputs = now_seconds() - t0;
     if (o->out_json) return write_json(r, o->out_json, now_seconds() - r->prog.start);
-    if (!o->out_mesh && !o->out_seg && !o->out_skeleton && !o->out_profile && !o->out_plot && !o->out_render)
+    if (!o->out_mesh && !o->out_seg && !o->out_skeleton && !o->out_profile && !o->out_plot && !o->out_render &&
+        !o->out_html)
         print_summary(r, now_seconds() - r->prog.start);
     return 0;
 }
