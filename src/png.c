@@ -102,9 +102,13 @@ typedef struct deflater {
     int fail;
     const unsigned char *data;
     size_t n;
-    int max_chain, nice, lazy;
+    int max_chain, nice;
+    int max_lazy; /* look for a longer match one byte on only below this length (0: never) */
+    int good;     /* ... and with a quarter of the chain from this length on */
+    int max_insert; /* positions inside a longer match are not all chained */
     uint32_t *head;    /* HSIZE: newest position + 1 with this hash, 0 none */
     uint32_t *prev;    /* WSIZE: previous position + 1 in the chain */
+    uint32_t *head8;   /* HSIZE: newest position + 1 with this hash of 8 bytes, 0 none */
     sym *syms;
     size_t nsyms;
     uint32_t lfreq[286], dfreq[30];
@@ -406,40 +410,86 @@ static void flush_block(deflater *d, size_t start, size_t end, int final)
     memset(d->dfreq, 0, sizeof d->dfreq);
 }
 
-static uint32_t hash3(const unsigned char *p)
+/* Positions are chained by their next HASH_BYTES bytes. Four rather than
+ * the three of a shortest match: filtered image rows are made of few
+ * distinct small differences, whose three-byte chains are long and full
+ * of candidates that go no further. */
+#define HASH_BYTES 4
+
+static uint32_t hash_at(const unsigned char *p)
 {
-    uint32_t v = (uint32_t)p[0] << 16 | (uint32_t)p[1] << 8 | p[2];
+    uint32_t v = (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
     return (v * 2654435761u) >> (32 - HBITS);
+}
+
+/* A hash of the next eight bytes, for a second table that holds the newest
+ * position of each: a long match far back, which a short chain would not
+ * reach, is found there in one probe. Built byte by byte so that the
+ * stream is the same on every machine. */
+static uint32_t hash8_at(const unsigned char *p)
+{
+    uint64_t v = (uint64_t)p[0] | (uint64_t)p[1] << 8 | (uint64_t)p[2] << 16 |
+                 (uint64_t)p[3] << 24 | (uint64_t)p[4] << 32 | (uint64_t)p[5] << 40 |
+                 (uint64_t)p[6] << 48 | (uint64_t)p[7] << 56;
+    return (uint32_t)((v * 0x9e3779b97f4a7c15u) >> (64 - HBITS));
 }
 
 static void insert(deflater *d, size_t pos)
 {
     uint32_t h;
-    if (pos + MIN_MATCH > d->n) return;
-    h = hash3(d->data + pos);
+    if (pos + HASH_BYTES > d->n) return;
+    h = hash_at(d->data + pos);
     d->prev[pos & WMASK] = d->head[h];
     d->head[h] = (uint32_t)(pos + 1);
+    if (pos + 8 <= d->n) d->head8[hash8_at(d->data + pos)] = (uint32_t)(pos + 1);
+}
+
+/* Length of the common prefix of a and b, at most maxlen: eight bytes at a
+ * time, then byte by byte within the word that differs. */
+static int match_length(const unsigned char *a, const unsigned char *b, int maxlen)
+{
+    int l = 0;
+    while (l + 8 <= maxlen) {
+        uint64_t x, y;
+        memcpy(&x, a + l, 8);
+        memcpy(&y, b + l, 8);
+        if (x != y) break;
+        l += 8;
+    }
+    while (l < maxlen && a[l] == b[l]) ++l;
+    return l;
 }
 
 /* Longest earlier match for data[pos..] within the window, at most
- * max_chain candidates deep. */
-static int find_match(const deflater *d, size_t pos, uint32_t *dist)
+ * `chain` candidates deep; a candidate is compared in full only when it
+ * agrees with data[pos..] at the byte that would make it longer than the
+ * best so far. */
+static int find_match(const deflater *d, size_t pos, int chain, uint32_t *dist)
 {
     const unsigned char *cur = d->data + pos;
     size_t avail = d->n - pos;
     int maxlen = avail < MAX_MATCH ? (int)avail : MAX_MATCH, best = 0;
     uint32_t c;
-    int chain = d->max_chain;
-    if (maxlen < MIN_MATCH) return 0;
-    c = d->head[hash3(cur)];
+    if (maxlen < HASH_BYTES) return 0;
+    if (maxlen >= 8) {
+        uint32_t c8 = d->head8[hash8_at(cur)];
+        if (c8 != 0 && pos - (c8 - 1) <= WSIZE) {
+            int l = match_length(d->data + c8 - 1, cur, maxlen);
+            if (l >= MIN_MATCH) {
+                best = l;
+                *dist = (uint32_t)(pos - (c8 - 1));
+                if (l >= d->nice || l == maxlen) return best;
+            }
+        }
+    }
+    c = d->head[hash_at(cur)];
     while (c != 0 && chain-- > 0) {
         size_t cp = c - 1, next;
         const unsigned char *cand;
         if (pos - cp > WSIZE) break;
         cand = d->data + cp;
         if (cand[best] == cur[best] && cand[0] == cur[0]) {
-            int l = 0;
-            while (l < maxlen && cand[l] == cur[l]) ++l;
+            int l = match_length(cand, cur, maxlen);
             if (l > best) {
                 best = l;
                 *dist = (uint32_t)(pos - cp);
@@ -494,12 +544,13 @@ static void deflate_data(deflater *d)
     int have = 0, len = 0, len2;
     uint32_t dist = 0, dist2 = 0;
     while (i < d->n && !d->fail) {
-        if (!have) len = find_match(d, i, &dist);
+        if (!have) len = find_match(d, i, d->max_chain, &dist);
         have = 0;
         insert(d, i);
         if (len >= MIN_MATCH) {
-            if (d->lazy && len < d->nice && i + 1 < d->n) {
-                len2 = find_match(d, i + 1, &dist2);
+            if (len < d->max_lazy && i + 1 < d->n) {
+                len2 = find_match(d, i + 1, len >= d->good ? d->max_chain >> 2 : d->max_chain,
+                                  &dist2);
                 if (len2 > len) {
                     push_literal(d, d->data[i]);
                     ++i;
@@ -510,7 +561,15 @@ static void deflate_data(deflater *d)
                 }
             }
             push_match(d, len, dist);
-            for (size_t j = i + 1; j < i + (size_t)len; ++j) insert(d, j);
+            if (len <= d->max_insert) {
+                for (size_t j = i + 1; j < i + (size_t)len; ++j) insert(d, j);
+            } else {
+                /* a long match (a run of background, mostly): its first and
+                 * last positions are enough for the matches after it */
+                for (size_t j = i + 1; j < i + (size_t)d->max_insert / 2; ++j) insert(d, j);
+                for (size_t j = i + (size_t)len - (size_t)d->max_insert / 2; j < i + (size_t)len; ++j)
+                    insert(d, j);
+            }
             i += (size_t)len;
         } else {
             push_literal(d, d->data[i]);
@@ -528,8 +587,18 @@ static void deflate_data(deflater *d)
 int mdc__zlib_compress(const mdc__alloc *al, const unsigned char *data, size_t n, int level,
                        mdc__buf *out)
 {
-    static const int chain_of[10] = {0, 4, 8, 16, 32, 64, 128, 256, 1024, 4096};
-    static const int nice_of[10] = {0, 16, 32, 64, 128, 128, 128, 258, 258, 258};
+    /* Per level: candidates walked per chain, the length that ends a
+     * search, the length below which the next position is searched too
+     * (lazy matching), the length from which that second search walks a
+     * quarter of the chain, and the longest match whose positions are all
+     * chained. Measured on rendered pictures (docs/rendering.md): the
+     * second table of 8-byte hashes finds the long matches a deep chain
+     * found, so that level 6 walks 8 candidates where it walked 128. */
+    static const int chain_of[10] = {0, 4, 8, 16, 4, 8, 8, 32, 256, 4096};
+    static const int nice_of[10] = {0, 16, 32, 64, 64, 128, 128, 258, 258, 258};
+    static const int lazy_of[10] = {0, 0, 0, 0, 16, 16, 32, 64, 258, 258};
+    static const int good_of[10] = {0, 0, 0, 0, 8, 8, 8, 16, 32, 259};
+    static const int insert_of[10] = {0, 16, 16, 32, 16, 16, 16, 64, 258, 258};
     deflater *d;
     unsigned char hdr[2], tail[4];
     uint32_t adler = mdc__adler32(1, data, n);
@@ -554,18 +623,22 @@ int mdc__zlib_compress(const mdc__alloc *al, const unsigned char *data, size_t n
     } else {
         d->max_chain = chain_of[level];
         d->nice = nice_of[level];
-        d->lazy = level >= 4;
+        d->max_lazy = lazy_of[level];
+        d->good = good_of[level];
+        d->max_insert = insert_of[level];
         init_tables(d);
         d->head = (uint32_t *)mdc__calloc_array(al, HSIZE, sizeof *d->head);
         d->prev = (uint32_t *)mdc__calloc_array(al, WSIZE, sizeof *d->prev);
+        d->head8 = (uint32_t *)mdc__calloc_array(al, HSIZE, sizeof *d->head8);
         d->syms = (sym *)mdc__malloc_array(al, BLOCK_SYMBOLS + 2, sizeof *d->syms);
-        if (!d->head || !d->prev || !d->syms)
+        if (!d->head || !d->prev || !d->head8 || !d->syms)
             d->fail = 1;
         else
             deflate_data(d);
         flush_bits(d);
         mdc__free(al, d->head);
         mdc__free(al, d->prev);
+        mdc__free(al, d->head8);
         mdc__free(al, d->syms);
     }
     ok = !d->fail;
@@ -591,73 +664,61 @@ void mdc_png_params_init(mdc_png_params *p, size_t struct_size)
     if (struct_size >= sizeof(size_t)) p->struct_size = struct_size;
 }
 
+/* The Paeth predictor, written with selects only (p - a = b - c and so
+ * on), so that the compiler can run it over many bytes at once. */
 static int paeth(int a, int b, int c)
 {
-    int p = a + b - c, pa = p > a ? p - a : a - p, pb = p > b ? p - b : b - p,
-        pc = p > c ? p - c : c - p;
-    if (pa <= pb && pa <= pc) return a;
-    return pb <= pc ? b : c;
+    int pa = b - c, pb = a - c, pc = a + b - 2 * c;
+    pa = pa < 0 ? -pa : pa;
+    pb = pb < 0 ? -pb : pb;
+    pc = pc < 0 ? -pc : pc;
+    return pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
 }
 
-/* The filter heuristic's cost of one filtered byte: its size as a signed
- * difference. */
-#define BYTE_COST(v) ((v) < 128 ? (uint32_t)(v) : 256u - (uint32_t)(v))
+/* The filter heuristic's cost of a filtered row: the sum of its bytes'
+ * sizes as signed differences. A row holds at most 4 * 16384 bytes, so
+ * the sum fits 32 bits. */
+static uint64_t row_cost(const unsigned char *r, size_t n)
+{
+    uint32_t s = 0;
+    for (size_t i = 0; i < n; ++i) {
+        int v = (signed char)r[i];
+        s += (uint32_t)(v < 0 ? -v : v);
+    }
+    return s;
+}
 
 /* Filters row `cur` (with `prev` above it, zeros for the first row) into
- * out[0..n) with filter type f and returns the heuristic cost of the
- * result. One loop per type, with the first pixel (no left neighbour)
- * apart, so that the compiler can keep each loop free of branches. */
-static uint64_t filter_row(int f, const unsigned char *cur, const unsigned char *prev, size_t n,
-                           size_t bpp, unsigned char *out)
+ * out[0..n) with filter type f. One loop per type, with the first pixel
+ * (no left neighbour) apart, so that the compiler can keep each loop free
+ * of branches and run it over many bytes at once. */
+static void filter_row(int f, const unsigned char *restrict cur,
+                       const unsigned char *restrict prev, size_t n, size_t bpp,
+                       unsigned char *restrict out)
 {
-    uint64_t cost = 0;
     size_t i, m = n < bpp ? n : bpp;
     switch (f) {
     case 0:
-        for (i = 0; i < n; ++i) {
-            out[i] = cur[i];
-            cost += BYTE_COST(out[i]);
-        }
+        memcpy(out, cur, n);
         break;
     case 1:
-        for (i = 0; i < m; ++i) {
-            out[i] = cur[i];
-            cost += BYTE_COST(out[i]);
-        }
-        for (; i < n; ++i) {
-            out[i] = (unsigned char)(cur[i] - cur[i - bpp]);
-            cost += BYTE_COST(out[i]);
-        }
+        for (i = 0; i < m; ++i) out[i] = cur[i];
+        for (; i < n; ++i) out[i] = (unsigned char)(cur[i] - cur[i - bpp]);
         break;
     case 2:
-        for (i = 0; i < n; ++i) {
-            out[i] = (unsigned char)(cur[i] - prev[i]);
-            cost += BYTE_COST(out[i]);
-        }
+        for (i = 0; i < n; ++i) out[i] = (unsigned char)(cur[i] - prev[i]);
         break;
     case 3:
-        for (i = 0; i < m; ++i) {
-            out[i] = (unsigned char)(cur[i] - (prev[i] >> 1));
-            cost += BYTE_COST(out[i]);
-        }
-        for (; i < n; ++i) {
-            out[i] = (unsigned char)(cur[i] - ((cur[i - bpp] + prev[i]) >> 1));
-            cost += BYTE_COST(out[i]);
-        }
+        for (i = 0; i < m; ++i) out[i] = (unsigned char)(cur[i] - (prev[i] >> 1));
+        for (; i < n; ++i) out[i] = (unsigned char)(cur[i] - ((cur[i - bpp] + prev[i]) >> 1));
         break;
     default:
         /* Paeth with no left neighbour predicts the byte above */
-        for (i = 0; i < m; ++i) {
-            out[i] = (unsigned char)(cur[i] - prev[i]);
-            cost += BYTE_COST(out[i]);
-        }
-        for (; i < n; ++i) {
+        for (i = 0; i < m; ++i) out[i] = (unsigned char)(cur[i] - prev[i]);
+        for (; i < n; ++i)
             out[i] = (unsigned char)(cur[i] - paeth(cur[i - bpp], prev[i], prev[i - bpp]));
-            cost += BYTE_COST(out[i]);
-        }
         break;
     }
-    return cost;
 }
 
 int mdc__png_filter(const mdc__alloc *al, const unsigned char *pixels, uint32_t width,
@@ -679,13 +740,18 @@ int mdc__png_filter(const mdc__alloc *al, const unsigned char *pixels, uint32_t 
         if (out_channels == channels) {
             memcpy(cur, src, rowbytes);
         } else {
-            for (uint32_t x = 0; x < width; ++x) memcpy(cur + 3 * (size_t)x, src + 4 * (size_t)x, 3);
+            for (uint32_t x = 0; x < width; ++x) {
+                cur[3 * (size_t)x] = src[4 * (size_t)x];
+                cur[3 * (size_t)x + 1] = src[4 * (size_t)x + 1];
+                cur[3 * (size_t)x + 2] = src[4 * (size_t)x + 2];
+            }
         }
         if (filter < 0) {
             uint64_t best_cost = UINT64_MAX;
             for (int f = 0; f < 5; ++f) {
-                uint64_t cost = filter_row(f, cur, prev, rowbytes, (size_t)out_channels,
-                                           cand + (size_t)f * rowbytes);
+                uint64_t cost;
+                filter_row(f, cur, prev, rowbytes, (size_t)out_channels, cand + (size_t)f * rowbytes);
+                cost = row_cost(cand + (size_t)f * rowbytes, rowbytes);
                 if (cost < best_cost) {
                     best_cost = cost;
                     best = f;
@@ -693,7 +759,7 @@ int mdc__png_filter(const mdc__alloc *al, const unsigned char *pixels, uint32_t 
             }
             memcpy(dst + 1, cand + (size_t)best * rowbytes, rowbytes);
         } else {
-            (void)filter_row(best, cur, prev, rowbytes, (size_t)out_channels, dst + 1);
+            filter_row(best, cur, prev, rowbytes, (size_t)out_channels, dst + 1);
         }
         dst[0] = (unsigned char)best;
         {

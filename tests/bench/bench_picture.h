@@ -8,6 +8,11 @@
 
 #include "bench_common.h"
 
+/* Processor time of this process in seconds: the figures of these two
+ * benchmarks are medians of it rather than of wall time, which on a shared
+ * machine also counts the time other programs hold the cores. */
+static inline double bench_cpu_now(void) { return (double)clock() / CLOCKS_PER_SEC; }
+
 typedef struct bench_picture {
     mdc_mesh *mesh;
     mdc_decomp *decomp;

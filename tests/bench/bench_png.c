@@ -1,13 +1,14 @@
 /* PNG writer benchmark: our deflate against zlib's compress2 on the same
  * filtered rows.
  *
- *   bench_png [MESH [WxH [runs]]]
+ *   bench_png [MESH [WxH [runs [LEVELS]]]]
  *
  * renders the picture `meshdecomp MESH --render` draws (data/cow.obj at
  * 1024x768 by default), filters its rows as mdc_png_write does, then
  * prints for each of our levels and (when the benchmark was built with
- * zlib) zlib's levels 1, 6 and 9 the median time of `runs` (default 11)
- * compressions of those rows and the stream's size. Every stream of ours
+ * zlib) zlib's levels 1, 6 and 9 the median processor time of `runs` (default 11)
+ * compressions of those rows and the stream's size (LEVELS: which of ours,
+ * as digits, "123456789" by default). Every stream of ours
  * is inflated again by zlib and compared with the rows when zlib is
  * there. */
 #include "bench_picture.h"
@@ -34,12 +35,12 @@ static double time_ours(const mdc__alloc *al, const unsigned char *rows, size_t 
     double *t = (double *)malloc((size_t)runs * sizeof *t), med;
     for (int r = -1; r < runs; ++r) {
         mdc__buf z = {NULL, 0, 0};
-        double t0 = bench_now();
+        double t0 = bench_cpu_now();
         if (!mdc__zlib_compress(al, rows, n, level, &z)) {
             fprintf(stderr, "bench_png: out of memory\n");
             exit(1);
         }
-        if (r >= 0) t[r] = bench_now() - t0;
+        if (r >= 0) t[r] = bench_cpu_now() - t0;
         *bytes = z.size;
         if (r == runs - 1)
             *keep = z;
@@ -81,19 +82,19 @@ int main(int argc, char **argv)
     t = (double *)malloc((size_t)runs * sizeof *t);
     if (!rows || !t) return 1;
     for (int r = -1; r < runs; ++r) {
-        double t0 = bench_now();
+        double t0 = bench_cpu_now();
         if (!mdc__png_filter(&al, img.pixels, w, h, img.stride, 4, ch, -1, rows)) return 1;
-        if (r >= 0) t[r] = bench_now() - t0;
+        if (r >= 0) t[r] = bench_cpu_now() - t0;
     }
     printf("%s at %ux%u: %zu bytes of filtered rows (%d channels); filtering median %.4f s\n",
            label, (unsigned)w, (unsigned)h, n, ch, bench_median(t, runs));
     for (int r = -1; r < runs; ++r) {
         size_t bytes = 0;
-        double t0 = bench_now();
+        double t0 = bench_cpu_now();
         if (mdc_png_write(img.pixels, w, h, img.stride, 4, NULL, bench_count_sink, &bytes, &d) !=
             MDC_OK)
             return 1;
-        if (r >= 0) t[r] = bench_now() - t0;
+        if (r >= 0) t[r] = bench_cpu_now() - t0;
         if (r == runs - 1)
             printf("mdc_png_write (level 6, filter and deflate): median %.4f s, %zu bytes\n",
                    bench_median(t, runs), bytes);
@@ -101,6 +102,7 @@ int main(int argc, char **argv)
     printf("%-10s %5s %10s %10s %8s\n", "encoder", "level", "bytes", "seconds", "MB/s");
     for (int level = 1; level <= 9; ++level) {
         size_t bytes = 0;
+        if (argc > 4 && !strchr(argv[4], '0' + level)) continue;
         mdc__buf z = {NULL, 0, 0};
         double s = time_ours(&al, rows, n, level, runs, &bytes, &z);
         printf("%-10s %5d %10zu %10.4f %8.1f\n", "mdc", level, bytes, s, (double)n / s / 1e6);
@@ -128,10 +130,10 @@ int main(int argc, char **argv)
         for (int k = 0; k < 3; ++k) {
             uLongf m = cap;
             for (int r = -1; r < runs; ++r) {
-                double t0 = bench_now();
+                double t0 = bench_cpu_now();
                 m = cap;
                 if (compress2(out, &m, rows, (uLong)n, levels[k]) != Z_OK) return 1;
-                if (r >= 0) t[r] = bench_now() - t0;
+                if (r >= 0) t[r] = bench_cpu_now() - t0;
             }
             {
                 double s = bench_median(t, runs);

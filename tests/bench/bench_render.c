@@ -6,8 +6,8 @@
  *   bench_render --mesh MESH [WxH] [runs]
  *     the picture `meshdecomp MESH --render OUT.png` draws (decomposed,
  *     labels recoloured, supersample 3, outlines; 1024x768 by default):
- *     medians of `runs` (default 11) renders and PNG encodes (level 6),
- *     after one untimed warm-up of each. */
+ *     medians of the processor time of `runs` (default 11) renders and PNG
+ *     encodes (level 6), after one untimed warm-up of each. */
 #include "bench_picture.h"
 
 #include <meshdecomp/meshdecomp_experimental.h>
@@ -59,18 +59,18 @@ static int bench_mesh_picture(int argc, char **argv)
     pt = (double *)malloc((size_t)runs * sizeof *pt);
     if (!rt || !pt) return 1;
     for (int r = -1; r < runs; ++r) {
-        double t0 = bench_now();
+        double t0 = bench_cpu_now();
         if (bench_picture_render(&bp, &img, &d) != MDC_OK) {
             fprintf(stderr, "render: %s\n", d.message);
             return 1;
         }
-        if (r >= 0) rt[r] = bench_now() - t0;
+        if (r >= 0) rt[r] = bench_cpu_now() - t0;
         bytes = 0;
-        t0 = bench_now();
+        t0 = bench_cpu_now();
         if (mdc_png_write(img.pixels, img.width, img.height, img.stride, 4, NULL, count_sink,
                           &bytes, &d) != MDC_OK)
             return 1;
-        if (r >= 0) pt[r] = bench_now() - t0;
+        if (r >= 0) pt[r] = bench_cpu_now() - t0;
         mdc_image_free(&img);
     }
     printf("%s at %ux%u (decompose %.3f s): render median %.4f s, png median %.4f s (%zu bytes), "
