@@ -135,6 +135,14 @@ if(TARGET mdc_examples_support)
   # exits 77 (skipped) when xmllint is not installed
   add_test(NAME plot_xmllint COMMAND test_plot --xmllint "${MDC_XMLLINT}")
   set_tests_properties(plot_xmllint PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+  # the page of meshdecomp --html (issue 20); viewer_screenshot opens it in
+  # headless Chromium and exits 77 (skipped) when Chromium is not installed
+  mdc_add_test(viewer SHARED)
+  target_link_libraries(test_viewer PRIVATE mdc_examples_support)
+  target_include_directories(test_viewer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+  find_program(MDC_CHROMIUM NAMES chromium chromium-browser)
+  add_test(NAME viewer_screenshot COMMAND test_viewer --chromium "${MDC_CHROMIUM}")
+  set_tests_properties(viewer_screenshot PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
 # ---- the decomposer program ----
