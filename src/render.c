@@ -377,7 +377,9 @@ typedef struct ctx {
     uint32_t *active;          /* nf: triangles of the current band */
     size_t *band_off;          /* bands + 1: each band's run of `order` */
     size_t *band_next;         /* bands: filling cursors */
-    float *zmax_rows;          /* k rows of the band's width (outlines) */
+    float *zmax_row;           /* one row of the band's width (outlines) */
+    unsigned char *omask;      /* k rows of the band's width: outline samples */
+    uint32_t *ckey;            /* per band sample: colour key (outlines between colours) */
     float *z;
     uint32_t *id;
     unsigned char *rgba;       /* 4 per sample */
@@ -814,37 +816,28 @@ static uint32_t color_key(const ctx *c, uint32_t t)
     return (uint32_t)rgb[0] << 16 | (uint32_t)rgb[1] << 8 | rgb[2];
 }
 
-/* Whether a covered sample lies on an outline: next to the background or
- * in front of a depth jump (zmax: the largest depth key within rs samples
- * along its row and column, FLT_MAX when one of them is background), or
- * (with face colours) within rb samples of another colour. */
-static int on_outline(const ctx *c, const view *v, int bx, int by, float zmax, int rb,
-                      double jump)
+#define NO_KEY UINT32_MAX /* the colour key of background samples */
+
+/* Colour keys of the band's samples, for the outlines between colours. */
+static void band_keys(ctx *c)
 {
-    size_t i = (size_t)by * (size_t)c->bw + (size_t)bx;
-    uint32_t t = c->id[i], key;
-    if (zmax == FLT_MAX || key_dist(v, zmax) - key_dist(v, c->z[i]) > jump) return 1;
-    if (!c->p->face_rgb && !c->face_color) return 0;
-    key = color_key(c, t);
-    for (int r = 1; r <= rb; ++r) {
-        uint32_t u[4] = {NONE_ID, NONE_ID, NONE_ID, NONE_ID};
-        if (bx + r < c->bw) u[0] = c->id[i + (size_t)r];
-        if (bx - r >= 0) u[1] = c->id[i - (size_t)r];
-        if (by + r < c->bh) u[2] = c->id[i + (size_t)r * (size_t)c->bw];
-        if (by - r >= 0) u[3] = c->id[i - (size_t)r * (size_t)c->bw];
-        for (int d = 0; d < 4; ++d)
-            if (u[d] != NONE_ID && u[d] != t && color_key(c, u[d]) != key) return 1;
-    }
-    return 0;
+    size_t nb = (size_t)c->bw * (size_t)c->bh;
+    for (size_t i = 0; i < nb; ++i) c->ckey[i] = c->id[i] == NONE_ID ? NO_KEY : color_key(c, c->id[i]);
 }
 
-/* zmax[x] for band row by: the largest depth key within rs samples of
- * each sample along its row and its column, inside the band. Background
- * holds FLT_MAX, above every depth a triangle writes. */
-static void row_zmax(const ctx *c, int by, int rs, float *zmax)
+/* mask[x] for band row by: whether each covered sample lies on an outline,
+ * that is next to the background or in front of a depth jump within rs
+ * samples along its row or column, or (with face colours) within rb
+ * samples of another colour, inside the band. The depth test takes the
+ * largest depth key of those samples (background holds FLT_MAX, above
+ * every depth a triangle writes): one sample passes it if the largest
+ * does, as the eye distance grows with the key. */
+static void outline_row(const ctx *c, const view *v, int by, int rs, int rb, double jump,
+                        float *restrict zmax, unsigned char *restrict mask)
 {
     int bw = c->bw;
     const float *row = c->z + (size_t)by * (size_t)bw;
+    const uint32_t *ids = c->id + (size_t)by * (size_t)bw;
     memcpy(zmax, row, (size_t)bw * sizeof *zmax);
     for (int dy = -rs; dy <= rs; ++dy) {
         const float *o;
@@ -855,6 +848,37 @@ static void row_zmax(const ctx *c, int by, int rs, float *zmax)
     for (int dx = 1; dx <= rs && dx < bw; ++dx) {
         for (int x = 0; x + dx < bw; ++x) zmax[x] = row[x + dx] > zmax[x] ? row[x + dx] : zmax[x];
         for (int x = dx; x < bw; ++x) zmax[x] = row[x - dx] > zmax[x] ? row[x - dx] : zmax[x];
+    }
+    /* bitwise rather than short-circuit operators, so that these loops
+     * run over many samples at once */
+    if (v->persp) {
+        for (int x = 0; x < bw; ++x)
+            mask[x] = (unsigned char)((ids[x] != NONE_ID) &
+                                      ((zmax[x] == FLT_MAX) |
+                                       (key_dist(v, zmax[x]) - key_dist(v, row[x]) > jump)));
+    } else {
+        for (int x = 0; x < bw; ++x)
+            mask[x] = (unsigned char)((ids[x] != NONE_ID) &
+                                      ((zmax[x] == FLT_MAX) | ((double)zmax[x] - (double)row[x] > jump)));
+    }
+    if (c->ckey) {
+        const uint32_t *kr = c->ckey + (size_t)by * (size_t)bw;
+        for (int r = 1; r <= rb; ++r) {
+            for (int dy = -r; dy <= r; dy += 2 * r) {
+                const uint32_t *o;
+                if (by + dy < 0 || by + dy >= c->bh) continue;
+                o = c->ckey + (size_t)(by + dy) * (size_t)bw;
+                for (int x = 0; x < bw; ++x)
+                    mask[x] |= (unsigned char)((kr[x] != NO_KEY) & (o[x] != NO_KEY) & (o[x] != kr[x]));
+            }
+            if (r >= bw) continue;
+            for (int x = 0; x + r < bw; ++x)
+                mask[x] |= (unsigned char)((kr[x] != NO_KEY) & (kr[x + r] != NO_KEY) &
+                                           (kr[x + r] != kr[x]));
+            for (int x = r; x < bw; ++x)
+                mask[x] |= (unsigned char)((kr[x] != NO_KEY) & (kr[x - r] != NO_KEY) &
+                                           (kr[x - r] != kr[x]));
+        }
     }
 }
 
@@ -875,26 +899,30 @@ static const tri_shade *cached_triangle(const ctx *c, const view *v, tri_shade *
  * viewport's top): each triangle is shaded once per output pixel, at the
  * centroid of the samples it covers there, and that colour goes to those
  * samples; outlines and the wireframe are then applied per sample. With
- * supersample 1 this is shading per sample. */
-static void shade_band(ctx *c, const view *v, int sy0, int sy1, float *zmax_rows)
+ * supersample 1 this is shading per sample. A pixel all of one triangle
+ * (most of them) takes a shorter path to the same result. */
+static void shade_band(ctx *c, const view *v, int sy0, int sy1)
 {
     const mdc_render_params *p = c->p;
     int k = c->k, rs = 0, rb = 0;
     int outlines = p->outlines && p->outline_rgba[3];
     int wire = p->wireframe && p->wire_rgba[3];
     double jump = 0.04 * (v->dist_hi - v->dist_lo);
+    double oalpha = p->outline_rgba[3] / 255.0;
     tri_shade cache[TS_CACHE];
+    size_t bw = (size_t)c->bw;
     if (outlines) {
         rs = (int)(0.9 * k + 0.5);
         rb = (int)(0.35 * k + 0.5);
         if (rs < 1) rs = 1;
         if (rb < 1) rb = 1;
+        if (c->ckey) band_keys(c);
     }
     for (unsigned i = 0; i < TS_CACHE; ++i) cache[i].t = NONE_ID;
     for (int sy = sy0; sy < sy1; sy += k) {
         int by = sy - c->by0;
         if (outlines)
-            for (int j = 0; j < k; ++j) row_zmax(c, by + j, rs, zmax_rows + (size_t)j * (size_t)c->bw);
+            for (int j = 0; j < k; ++j) outline_row(c, v, by + j, rs, rb, jump, c->zmax_row, c->omask + (size_t)j * bw);
         for (int bx = 0; bx < c->bw; bx += k) {
             /* the distinct triangles of this pixel's samples */
             uint32_t gid[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
@@ -902,24 +930,43 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1, float *zmax_rows
             unsigned gn[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
             unsigned char gc[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE][4];
             unsigned char sg[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
-            int ng = 0;
-            for (int j = 0; j < k; ++j)
-                for (int i = 0; i < k; ++i) {
-                    uint32_t t = c->id[(size_t)(by + j) * (size_t)c->bw + (size_t)(bx + i)];
-                    int g = 0;
-                    if (t == NONE_ID) continue;
-                    while (g < ng && gid[g] != t) ++g;
-                    if (g == ng) {
-                        gid[g] = t;
-                        gx[g] = gy[g] = 0.0;
-                        gn[g] = 0;
-                        ++ng;
+            const uint32_t *ids = c->id + (size_t)by * bw + (size_t)bx;
+            uint32_t t0 = ids[0];
+            int ng = 0, uniform = 1;
+            for (int j = 0; j < k && uniform; ++j)
+                for (int i = 0; i < k; ++i)
+                    if (ids[(size_t)j * bw + (size_t)i] != t0) {
+                        uniform = 0;
+                        break;
                     }
-                    gx[g] += i;
-                    gy[g] += j;
-                    gn[g]++;
-                    sg[j * k + i] = (unsigned char)g;
+            if (uniform) {
+                /* one group whose centroid is the pixel's centre */
+                if (t0 != NONE_ID) {
+                    gid[0] = t0;
+                    gx[0] = gy[0] = 0.5 * (k - 1);
+                    gn[0] = 1;
+                    ng = 1;
                 }
+                memset(sg, 0, sizeof sg);
+            } else {
+                for (int j = 0; j < k; ++j)
+                    for (int i = 0; i < k; ++i) {
+                        uint32_t t = ids[(size_t)j * bw + (size_t)i];
+                        int g = 0;
+                        if (t == NONE_ID) continue;
+                        while (g < ng && gid[g] != t) ++g;
+                        if (g == ng) {
+                            gid[g] = t;
+                            gx[g] = gy[g] = 0.0;
+                            gn[g] = 0;
+                            ++ng;
+                        }
+                        gx[g] += i;
+                        gy[g] += j;
+                        gn[g]++;
+                        sg[j * k + i] = (unsigned char)g;
+                    }
+            }
             for (int g = 0; g < ng; ++g) {
                 const tri_shade *ts = cached_triangle(c, v, cache, gid[g]);
                 double cx = c->bx0 + bx + 0.5 + gx[g] / gn[g];
@@ -928,7 +975,7 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1, float *zmax_rows
             }
             for (int j = 0; j < k; ++j)
                 for (int i = 0; i < k; ++i) {
-                    size_t si = (size_t)(by + j) * (size_t)c->bw + (size_t)(bx + i);
+                    size_t si = (size_t)(by + j) * bw + (size_t)(bx + i);
                     unsigned char *o = c->rgba + 4 * si;
                     if (c->id[si] == NONE_ID) {
                         memcpy(o, p->background, 4);
@@ -938,11 +985,8 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1, float *zmax_rows
                     if (wire)
                         wire_sample(c, cached_triangle(c, v, cache, c->id[si]), c->bx0 + bx + i,
                                     sy + j, o);
-                    if (outlines &&
-                        on_outline(c, v, bx + i, by + j,
-                                   zmax_rows[(size_t)j * (size_t)c->bw + (size_t)(bx + i)], rb,
-                                   jump))
-                        blend(o, p->outline_rgba, p->outline_rgba[3] / 255.0);
+                    if (outlines && c->omask[(size_t)j * bw + (size_t)(bx + i)])
+                        blend(o, p->outline_rgba, oalpha);
                 }
         }
     }
@@ -1052,6 +1096,19 @@ static void downsample(const ctx *c, int sy0, int sy1, unsigned char *pixels, si
         for (int sx = c->bx0; sx < c->bx0 + c->bw; sx += k) {
             unsigned sum[4] = {0, 0, 0, 0};
             unsigned char *o = row + 4 * (size_t)(sx / k);
+            const unsigned char *s0 =
+                c->rgba + 4 * ((size_t)(sy - c->by0) * (size_t)c->bw + (size_t)(sx - c->bx0));
+            int same = 1;
+            /* k * k equal samples average to themselves: copy them (a
+             * transparent one keeps the background's colour, as below) */
+            for (int j = 0; j < k && same; ++j)
+                same = memcmp(s0, s0 + 4 * (size_t)j * (size_t)c->bw, 4) == 0 &&
+                       (k == 1 || memcmp(s0 + 4 * (size_t)j * (size_t)c->bw, s0 + 4 * (size_t)j * (size_t)c->bw + 4,
+                                         4 * (size_t)(k - 1)) == 0);
+            if (same && s0[3] != 0) {
+                memcpy(o, s0, 4);
+                continue;
+            }
             for (int j = 0; j < k; ++j) {
                 const unsigned char *s =
                     c->rgba + 4 * ((size_t)(sy + j - c->by0) * (size_t)c->bw + (size_t)(sx - c->bx0));
@@ -1087,7 +1144,9 @@ static void ctx_free(ctx *c)
     mdc__free(&c->al, c->active);
     mdc__free(&c->al, c->band_off);
     mdc__free(&c->al, c->band_next);
-    mdc__free(&c->al, c->zmax_rows);
+    mdc__free(&c->al, c->zmax_row);
+    mdc__free(&c->al, c->omask);
+    mdc__free(&c->al, c->ckey);
 }
 
 /* The bands [*b0, *b1] (of `rows` sample rows each, from the viewport's
@@ -1253,9 +1312,14 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
         c->active = (uint32_t *)mdc__malloc_array(&c->al, c->nf ? c->nf : 1, sizeof(uint32_t));
         c->band_off = (size_t *)mdc__malloc_array(&c->al, max_bands + 1, sizeof(size_t));
         c->band_next = (size_t *)mdc__malloc_array(&c->al, max_bands, sizeof(size_t));
-        c->zmax_rows = (float *)mdc__malloc_array(&c->al, max_band_w, (size_t)c->k * sizeof(float));
+        c->zmax_row = (float *)mdc__malloc_array(&c->al, max_band_w, sizeof(float));
+        c->omask = (unsigned char *)mdc__malloc_array(&c->al, max_band_w, (size_t)c->k);
+        if (p->outlines && (p->face_rgb || c->face_color)) {
+            c->ckey = (uint32_t *)mdc__malloc_array(&c->al, band_cap, sizeof(uint32_t));
+            if (!c->ckey) goto oom;
+        }
         if (!c->z || !c->id || !c->rgba || !c->order || !c->active || !c->band_off ||
-            !c->band_next || !c->zmax_rows)
+            !c->band_next || !c->zmax_row || !c->omask)
             goto oom;
 
         for (uint32_t y = 0; y < p->height; ++y) {
@@ -1312,7 +1376,7 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
                         c->active[keep++] = f;
                 }
                 na = keep;
-                shade_band(c, &v, y0, y1, c->zmax_rows);
+                shade_band(c, &v, y0, y1);
                 if (p->line_segment_count) draw_lines(c, &v);
                 downsample(c, y0, y1, pixels, stride);
             }
