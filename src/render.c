@@ -377,9 +377,10 @@ typedef struct ctx {
     uint32_t *active;          /* nf: triangles of the current band */
     size_t *band_off;          /* bands + 1: each band's run of `order` */
     size_t *band_next;         /* bands: filling cursors */
-    float *zmax_row;           /* one row of the band's width (outlines) */
-    unsigned char *omask;      /* k rows of the band's width: outline samples */
-    uint32_t *ckey;            /* per band sample: colour key (outlines between colours) */
+    uint32_t *tri_key;         /* nf: colour key of each triangle (outlines), or NULL */
+    uint32_t *pkey;            /* per pixel of a band and a row above and below it: */
+    float *pzlo, *pzhi;        /* see pixel_stats() */
+    unsigned char *pdone;      /* per pixel of a band: already in the output */
     float *z;
     uint32_t *id;
     unsigned char *rgba;       /* 4 per sample */
@@ -624,8 +625,9 @@ static void raster_triangle(ctx *c, const double *a, const double *b, const doub
         span_limit(e2x, wd0, ax, &lo, &hi);
         span_limit(-(e1x + e2x), 1.0 - wb0 - wd0, ax, &lo, &hi);
         if (!(lo <= hi)) continue;
-        for (int x = (int)lo, i = (int)lo - c->bx0; x <= (int)hi; ++x, ++i) {
-            double px = x + 0.5 - ax, wb = e1x * px + wb0, wd = e2x * px + wd0;
+        double px = (int)lo + 0.5 - ax, wb = e1x * px + wb0, wd = e2x * px + wd0;
+        for (int i = (int)lo - c->bx0, iend = (int)hi - c->bx0; i <= iend;
+             ++i, wb += e1x, wd += e2x) {
             /* a small negative slack closes hairline cracks between
              * neighbours without visibly growing triangles */
             if (wb >= -1e-9 && wd >= -1e-9 && wb + wd <= 1.0 + 1e-9) {
@@ -816,70 +818,104 @@ static uint32_t color_key(const ctx *c, uint32_t t)
     return (uint32_t)rgb[0] << 16 | (uint32_t)rgb[1] << 8 | rgb[2];
 }
 
-#define NO_KEY UINT32_MAX /* the colour key of background samples */
+#define NO_KEY UINT32_MAX      /* a pixel with a background sample */
+#define MIXED_KEY 0xfffffffeu  /* a pixel whose samples have different colours */
 
-/* Colour keys of the band's samples, for the outlines between colours. */
-static void band_keys(ctx *c)
+/* Whether a covered sample lies on an outline: next to the background or
+ * in front of a depth jump within rs samples along its row or column, or
+ * (with face colours) within rb samples of another colour, inside the
+ * band. */
+static int on_outline(const ctx *c, const view *v, int bx, int by, int rs, int rb,
+                      double jump)
 {
-    size_t nb = (size_t)c->bw * (size_t)c->bh;
-    for (size_t i = 0; i < nb; ++i) c->ckey[i] = c->id[i] == NONE_ID ? NO_KEY : color_key(c, c->id[i]);
+    static const int dir[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    size_t i = (size_t)by * (size_t)c->bw + (size_t)bx;
+    uint32_t t = c->id[i], key = c->tri_key ? c->tri_key[t] : 0;
+    int rmax = rs > rb ? rs : rb;
+    double dist = key_dist(v, c->z[i]);
+    for (int r = 1; r <= rmax; ++r)
+        for (int d = 0; d < 4; ++d) {
+            int nx = bx + dir[d][0] * r, ny = by + dir[d][1] * r;
+            size_t j;
+            uint32_t u;
+            if (nx < 0 || ny < 0 || nx >= c->bw || ny >= c->bh) continue;
+            j = (size_t)ny * (size_t)c->bw + (size_t)nx;
+            u = c->id[j];
+            if (r <= rs) {
+                if (u == NONE_ID) return 1;
+                if (key_dist(v, c->z[j]) - dist > jump) return 1;
+            }
+            if (r <= rb && c->tri_key && u != NONE_ID && u != t && c->tri_key[u] != key) return 1;
+        }
+    return 0;
 }
 
-/* mask[x] for band row by: whether each covered sample lies on an outline,
- * that is next to the background or in front of a depth jump within rs
- * samples along its row or column, or (with face colours) within rb
- * samples of another colour, inside the band. The depth test takes the
- * largest depth key of those samples (background holds FLT_MAX, above
- * every depth a triangle writes): one sample passes it if the largest
- * does, as the eye distance grows with the key. */
-static void outline_row(const ctx *c, const view *v, int by, int rs, int rb, double jump,
-                        float *restrict zmax, unsigned char *restrict mask)
+/* Per pixel of the band's rows [sy0 - k, sy1 + k) that lie in the band:
+ * the colour key its samples share (NO_KEY with a background sample,
+ * MIXED_KEY when they differ; 0 for all without face colours) and the
+ * least and largest depth keys of its samples. Row r of the arrays is the
+ * pixel row starting at sample row sy0 + (r - 1) k. */
+static void pixel_stats(ctx *c, int sy0, int sy1)
 {
-    int bw = c->bw;
-    const float *row = c->z + (size_t)by * (size_t)bw;
-    const uint32_t *ids = c->id + (size_t)by * (size_t)bw;
-    memcpy(zmax, row, (size_t)bw * sizeof *zmax);
-    for (int dy = -rs; dy <= rs; ++dy) {
-        const float *o;
-        if (dy == 0 || by + dy < 0 || by + dy >= c->bh) continue;
-        o = c->z + (size_t)(by + dy) * (size_t)bw;
-        for (int x = 0; x < bw; ++x) zmax[x] = o[x] > zmax[x] ? o[x] : zmax[x];
-    }
-    for (int dx = 1; dx <= rs && dx < bw; ++dx) {
-        for (int x = 0; x + dx < bw; ++x) zmax[x] = row[x + dx] > zmax[x] ? row[x + dx] : zmax[x];
-        for (int x = dx; x < bw; ++x) zmax[x] = row[x - dx] > zmax[x] ? row[x - dx] : zmax[x];
-    }
-    /* bitwise rather than short-circuit operators, so that these loops
-     * run over many samples at once */
-    if (v->persp) {
-        for (int x = 0; x < bw; ++x)
-            mask[x] = (unsigned char)((ids[x] != NONE_ID) &
-                                      ((zmax[x] == FLT_MAX) |
-                                       (key_dist(v, zmax[x]) - key_dist(v, row[x]) > jump)));
-    } else {
-        for (int x = 0; x < bw; ++x)
-            mask[x] = (unsigned char)((ids[x] != NONE_ID) &
-                                      ((zmax[x] == FLT_MAX) | ((double)zmax[x] - (double)row[x] > jump)));
-    }
-    if (c->ckey) {
-        const uint32_t *kr = c->ckey + (size_t)by * (size_t)bw;
-        for (int r = 1; r <= rb; ++r) {
-            for (int dy = -r; dy <= r; dy += 2 * r) {
-                const uint32_t *o;
-                if (by + dy < 0 || by + dy >= c->bh) continue;
-                o = c->ckey + (size_t)(by + dy) * (size_t)bw;
-                for (int x = 0; x < bw; ++x)
-                    mask[x] |= (unsigned char)((kr[x] != NO_KEY) & (o[x] != NO_KEY) & (o[x] != kr[x]));
-            }
-            if (r >= bw) continue;
-            for (int x = 0; x + r < bw; ++x)
-                mask[x] |= (unsigned char)((kr[x] != NO_KEY) & (kr[x + r] != NO_KEY) &
-                                           (kr[x + r] != kr[x]));
-            for (int x = r; x < bw; ++x)
-                mask[x] |= (unsigned char)((kr[x] != NO_KEY) & (kr[x - r] != NO_KEY) &
-                                           (kr[x - r] != kr[x]));
+    int k = c->k, pw = c->bw / k, nrows = (sy1 - sy0) / k + 2;
+    for (int r = 0; r < nrows; ++r) {
+        int sy = sy0 + (r - 1) * k;
+        uint32_t *key = c->pkey + (size_t)r * (size_t)pw;
+        float *zlo = c->pzlo + (size_t)r * (size_t)pw, *zhi = c->pzhi + (size_t)r * (size_t)pw;
+        if (sy < c->by0 || sy + k > c->by0 + c->bh) {
+            for (int px = 0; px < pw; ++px) key[px] = NO_KEY;
+            continue;
+        }
+        for (int px = 0; px < pw; ++px) {
+            const uint32_t *ids = c->id + (size_t)(sy - c->by0) * (size_t)c->bw + (size_t)px * (size_t)k;
+            const float *zs = c->z + (ids - c->id);
+            uint32_t kk0 = 0;
+            float lo = FLT_MAX, hi = -FLT_MAX;
+            int bg = 0, mixed = 0;
+            for (int j = 0; j < k; ++j)
+                for (int i = 0; i < k; ++i) {
+                    size_t o = (size_t)j * (size_t)c->bw + (size_t)i;
+                    uint32_t t = ids[o], kt;
+                    float z = zs[o];
+                    if (t == NONE_ID) {
+                        bg = 1;
+                        continue;
+                    }
+                    kt = c->tri_key ? c->tri_key[t] : 0;
+                    if (i == 0 && j == 0) kk0 = kt;
+                    mixed |= kt != kk0;
+                    lo = z < lo ? z : lo;
+                    hi = z > hi ? z : hi;
+                }
+            key[px] = bg ? NO_KEY : mixed ? MIXED_KEY : kk0;
+            zlo[px] = lo;
+            zhi[px] = hi;
         }
     }
+}
+
+/* Whether no sample of pixel (px, row r of the stats) can lie on an
+ * outline: it and the pixels around it have one colour and no background,
+ * and no depth in them exceeds its least by more than the jump. The
+ * samples an outline test reaches (rs, rb <= k) lie in those pixels. At
+ * the edges of the viewport the answer is no, and the samples are tested
+ * one by one. */
+static int pixel_interior(const ctx *c, const view *v, int px, int r, double jump)
+{
+    int pw = c->bw / c->k;
+    uint32_t key = c->pkey[(size_t)r * (size_t)pw + (size_t)px];
+    float hi = -FLT_MAX;
+    if (key == NO_KEY || key == MIXED_KEY) return 0;
+    for (int dr = -1; dr <= 1; ++dr) {
+        const uint32_t *kr = c->pkey + (size_t)(r + dr) * (size_t)pw;
+        const float *zr = c->pzhi + (size_t)(r + dr) * (size_t)pw;
+        if (px == 0 || px + 1 >= pw) return 0;
+        for (int dx = -1; dx <= 1; ++dx) {
+            if (kr[px + dx] != key) return 0;
+            hi = zr[px + dx] > hi ? zr[px + dx] : hi;
+        }
+    }
+    return !(key_dist(v, hi) - key_dist(v, c->pzlo[(size_t)r * (size_t)pw + (size_t)px]) > jump);
 }
 
 /* A small cache of prepared triangles: the pixels of a row meet the same
@@ -900,13 +936,17 @@ static const tri_shade *cached_triangle(const ctx *c, const view *v, tri_shade *
  * centroid of the samples it covers there, and that colour goes to those
  * samples; outlines and the wireframe are then applied per sample. With
  * supersample 1 this is shading per sample. A pixel all of one triangle
- * (most of them) takes a shorter path to the same result. */
-static void shade_band(ctx *c, const view *v, int sy0, int sy1)
+ * and away from any outline (most of them) is written to the output at
+ * once, unless lines or the wireframe are to be drawn over its samples;
+ * downsample() then leaves it alone. */
+static void shade_band(ctx *c, const view *v, int sy0, int sy1, unsigned char *pixels,
+                       size_t stride)
 {
     const mdc_render_params *p = c->p;
-    int k = c->k, rs = 0, rb = 0;
+    int k = c->k, rs = 0, rb = 0, pw = c->bw / c->k;
     int outlines = p->outlines && p->outline_rgba[3];
     int wire = p->wireframe && p->wire_rgba[3];
+    int direct = !wire && !p->line_segment_count;
     double jump = 0.04 * (v->dist_hi - v->dist_lo);
     double oalpha = p->outline_rgba[3] / 255.0;
     tri_shade cache[TS_CACHE];
@@ -916,13 +956,13 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1)
         rb = (int)(0.35 * k + 0.5);
         if (rs < 1) rs = 1;
         if (rb < 1) rb = 1;
-        if (c->ckey) band_keys(c);
+        pixel_stats(c, sy0, sy1);
     }
     for (unsigned i = 0; i < TS_CACHE; ++i) cache[i].t = NONE_ID;
     for (int sy = sy0; sy < sy1; sy += k) {
-        int by = sy - c->by0;
-        if (outlines)
-            for (int j = 0; j < k; ++j) outline_row(c, v, by + j, rs, rb, jump, c->zmax_row, c->omask + (size_t)j * bw);
+        int by = sy - c->by0, prow = (sy - sy0) / k;
+        unsigned char *done = c->pdone + (size_t)prow * (size_t)pw;
+        unsigned char *out = pixels + (size_t)(sy / k) * stride + 4 * (size_t)(c->bx0 / k);
         for (int bx = 0; bx < c->bw; bx += k) {
             /* the distinct triangles of this pixel's samples */
             uint32_t gid[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
@@ -932,13 +972,26 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1)
             unsigned char sg[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
             const uint32_t *ids = c->id + (size_t)by * bw + (size_t)bx;
             uint32_t t0 = ids[0];
-            int ng = 0, uniform = 1;
+            int ng = 0, uniform = 1, interior;
             for (int j = 0; j < k && uniform; ++j)
                 for (int i = 0; i < k; ++i)
                     if (ids[(size_t)j * bw + (size_t)i] != t0) {
                         uniform = 0;
                         break;
                     }
+            done[bx / k] = 0;
+            if (uniform && t0 == NONE_ID && direct) {
+                /* the output already holds the background */
+                done[bx / k] = 1;
+                continue;
+            }
+            interior = !outlines || pixel_interior(c, v, bx / k, prow + 1, jump);
+            if (uniform && t0 != NONE_ID && interior && direct) {
+                shade_at(c, v, cached_triangle(c, v, cache, t0), c->bx0 + bx + 0.5 * k, sy + 0.5 * k,
+                         out + 4 * (size_t)(bx / k));
+                done[bx / k] = 1;
+                continue;
+            }
             if (uniform) {
                 /* one group whose centroid is the pixel's centre */
                 if (t0 != NONE_ID) {
@@ -985,7 +1038,7 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1)
                     if (wire)
                         wire_sample(c, cached_triangle(c, v, cache, c->id[si]), c->bx0 + bx + i,
                                     sy + j, o);
-                    if (outlines && c->omask[(size_t)j * bw + (size_t)(bx + i)])
+                    if (outlines && !interior && on_outline(c, v, bx + i, by + j, rs, rb, jump))
                         blend(o, p->outline_rgba, oalpha);
                 }
         }
@@ -1093,12 +1146,14 @@ static void downsample(const ctx *c, int sy0, int sy1, unsigned char *pixels, si
     int k = c->k, kk = k * k;
     for (int sy = sy0; sy < sy1; sy += k) {
         unsigned char *row = pixels + (size_t)(sy / k) * stride;
+        const unsigned char *done = c->pdone + (size_t)((sy - sy0) / k) * (size_t)(c->bw / k);
         for (int sx = c->bx0; sx < c->bx0 + c->bw; sx += k) {
             unsigned sum[4] = {0, 0, 0, 0};
             unsigned char *o = row + 4 * (size_t)(sx / k);
             const unsigned char *s0 =
                 c->rgba + 4 * ((size_t)(sy - c->by0) * (size_t)c->bw + (size_t)(sx - c->bx0));
             int same = 1;
+            if (done[(sx - c->bx0) / k]) continue;
             /* k * k equal samples average to themselves: copy them (a
              * transparent one keeps the background's colour, as below) */
             for (int j = 0; j < k && same; ++j)
@@ -1144,9 +1199,11 @@ static void ctx_free(ctx *c)
     mdc__free(&c->al, c->active);
     mdc__free(&c->al, c->band_off);
     mdc__free(&c->al, c->band_next);
-    mdc__free(&c->al, c->zmax_row);
-    mdc__free(&c->al, c->omask);
-    mdc__free(&c->al, c->ckey);
+    mdc__free(&c->al, c->tri_key);
+    mdc__free(&c->al, c->pkey);
+    mdc__free(&c->al, c->pzlo);
+    mdc__free(&c->al, c->pzhi);
+    mdc__free(&c->al, c->pdone);
 }
 
 /* The bands [*b0, *b1] (of `rows` sample rows each, from the viewport's
@@ -1312,14 +1369,21 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
         c->active = (uint32_t *)mdc__malloc_array(&c->al, c->nf ? c->nf : 1, sizeof(uint32_t));
         c->band_off = (size_t *)mdc__malloc_array(&c->al, max_bands + 1, sizeof(size_t));
         c->band_next = (size_t *)mdc__malloc_array(&c->al, max_bands, sizeof(size_t));
-        c->zmax_row = (float *)mdc__malloc_array(&c->al, max_band_w, sizeof(float));
-        c->omask = (unsigned char *)mdc__malloc_array(&c->al, max_band_w, (size_t)c->k);
-        if (p->outlines && (p->face_rgb || c->face_color)) {
-            c->ckey = (uint32_t *)mdc__malloc_array(&c->al, band_cap, sizeof(uint32_t));
-            if (!c->ckey) goto oom;
+        {
+            /* pixels of a band, with a pixel row above and one below */
+            size_t pw = max_band_w / (size_t)c->k, pixel_cap = (rows_out + 2) * pw;
+            c->pkey = (uint32_t *)mdc__malloc_array(&c->al, pixel_cap, sizeof(uint32_t));
+            c->pzlo = (float *)mdc__malloc_array(&c->al, pixel_cap, sizeof(float));
+            c->pzhi = (float *)mdc__malloc_array(&c->al, pixel_cap, sizeof(float));
+            c->pdone = (unsigned char *)mdc__malloc_array(&c->al, pixel_cap, 1);
+        }
+        if (p->outlines && (p->face_rgb || c->face_color) && c->nf) {
+            c->tri_key = (uint32_t *)mdc__malloc_array(&c->al, c->nf, sizeof(uint32_t));
+            if (!c->tri_key) goto oom;
+            for (size_t f = 0; f < c->nf; ++f) c->tri_key[f] = color_key(c, (uint32_t)f);
         }
         if (!c->z || !c->id || !c->rgba || !c->order || !c->active || !c->band_off ||
-            !c->band_next || !c->zmax_row || !c->omask)
+            !c->band_next || !c->pkey || !c->pzlo || !c->pzhi || !c->pdone)
             goto oom;
 
         for (uint32_t y = 0; y < p->height; ++y) {
@@ -1376,7 +1440,7 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
                         c->active[keep++] = f;
                 }
                 na = keep;
-                shade_band(c, &v, y0, y1);
+                shade_band(c, &v, y0, y1, pixels, stride);
                 if (p->line_segment_count) draw_lines(c, &v);
                 downsample(c, y0, y1, pixels, stride);
             }
