@@ -267,6 +267,16 @@ static int is_comment_line(const mdc__in *in, const unsigned char *p, const unsi
 {
     if (mdc__in_offset(in, p) == 0 && e - p >= 3 && memcmp(p, "\xEF\xBB\xBF", 3) == 0) p += 3;
     while (p < e && mdc__is_blank(*p)) ++p;
+    if (comment == MDC__COMMENT_PLY) {
+        static const char *const words[2] = {"comment", "obj_info"};
+        for (int i = 0; i < 2; ++i) {
+            size_t n = strlen(words[i]);
+            if ((size_t)(e - p) >= n && memcmp(p, words[i], n) == 0 &&
+                ((size_t)(e - p) == n || mdc__is_blank(p[n]) || p[n] == '\n'))
+                return 1;
+        }
+        return 0;
+    }
     return p < e && *p == (unsigned char)comment;
 }
 

@@ -66,6 +66,7 @@ mdc_status mdc__in_lines(mdc__in *in, size_t max_line, const char **b, const cha
  * skipped (it may be NULL when comment is 0). `join`: a line ending in a
  * backslash (blanks may follow it) continues on the next line, so a block
  * never ends between the two. */
+#define MDC__COMMENT_PLY '\001' /* `comment`: lines of the PLY words comment, obj_info */
 mdc_status mdc__in_lines_ex(mdc__in *in, size_t max_line, char comment, int join,
                             const char **b, const char **e, uint64_t *skipped);
 
@@ -103,8 +104,9 @@ typedef struct mdc__liner {
     const char *b, *e; /* rest of the current block */
     uint64_t line;     /* 1-based number of the line last returned */
     size_t max_line;
-    char comment;        /* 0, or the comment character: comment lines are
-                          * exempt from max_line (mdc__in_lines_ex) */
+    char comment;        /* 0, the comment character, or MDC__COMMENT_PLY:
+                          * comment lines are exempt from max_line
+                          * (mdc__in_lines_ex) */
     const char *tp, *te; /* tokens: rest of the current line */
 } mdc__liner;
 

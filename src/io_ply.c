@@ -117,7 +117,10 @@ static mdc_status ply_header(ply *P)
         p = ls;
         if (!next_word(&p, le, &w, &we)) continue;
         if (word_is(w, we, "comment") || word_is(w, we, "obj_info")) continue;
-        if (word_is(w, we, "end_header")) break;
+        if (word_is(w, we, "end_header")) {
+            P->lr.comment = 0; /* the data has no comments */
+            break;
+        }
         if (word_is(w, we, "format")) {
             const char *v, *ve;
             if (have_format)
@@ -703,6 +706,7 @@ mdc_status mdc__read_ply_in(const mdc__alloc *al, const mdc_mesh_params *params,
     P.s = out;
     P.diag = diag;
     mdc__liner_init(&P.lr, in, params->max_line_length);
+    P.lr.comment = MDC__COMMENT_PLY; /* in the header */
     out->format = MDC_FORMAT_PLY;
     st = ply_read(&P);
     mdc__buf_free(al, &P.props);

@@ -856,7 +856,7 @@ TEST(long_lines_against_the_limit)
      * (longer than the window) and from memory, and the lines after it
      * keep their numbers. A data line as long is refused, at its line,
      * unless the limit is raised. */
-    size_t n = (3u << 20) + 64, k = 0;
+    size_t n = (3u << 20) + 512, k = 0;
     char *s = (char *)malloc(n);
     mdc_mesh_params p;
     ASSERT_TRUE(s != NULL);
@@ -875,6 +875,16 @@ TEST(long_lines_against_the_limit)
     read_both("comment_off", s, k, MDC_FORMAT_OFF, NULL, MDC_OK, NONE, 1);
     memcpy(s + k - 8, "3 0 1 7\n", 8);
     read_both("comment_off_then_error", s, k, MDC_FORMAT_OFF, NULL, MDC_ERROR_INDEX_OUT_OF_RANGE, 7, 0);
+    /* and a PLY header comment */
+    k = (size_t)sprintf(s, "ply\nformat ascii 1.0\ncomment ");
+    memset(s + k, 'c', 3u << 20);
+    k += 3u << 20;
+    k += (size_t)sprintf(s + k, "\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                                "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                                "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    read_both("comment_ply", s, k, MDC_FORMAT_PLY, NULL, MDC_OK, NONE, 1);
+    memcpy(s + k - 8, "3 0 1 7\n", 8);
+    read_both("comment_ply_then_error", s, k, MDC_FORMAT_PLY, NULL, MDC_ERROR_INDEX_OUT_OF_RANGE, 14, 0);
     /* a data line: blanks inside a vertex statement */
     k = (size_t)sprintf(s, "v 0 0 0\nv 1 0 0\nv 0 1");
     memset(s + k, ' ', 3u << 20);
@@ -1098,7 +1108,7 @@ TEST(minimal_files_and_long_line_positions)
         uint64_t line;
     } longs[] = {
         {"OFF\n3 1 0\n0 0 0\n1 0 0\n", "\n0 1 0\n3 0 1 2\n", MDC_FORMAT_OFF, 5},
-        {"ply\nformat ascii 1.0\ncomment ", "\nelement vertex 0\nend_header\n", MDC_FORMAT_PLY_ASCII, 3},
+        {"ply\nformat ascii 1.0\nelement vertex 0 ", "\nend_header\n", MDC_FORMAT_PLY_ASCII, 3},
         {"solid x\nfacet normal 0 0 1 ", "\n", MDC_FORMAT_STL_ASCII, 2},
     };
     mdc_mesh *m = NULL;
