@@ -53,12 +53,6 @@ void mdc_render_label_color(uint32_t label, unsigned char rgb[3])
 
 /* ---- label recolouring ---------------------------------------------------- */
 
-static int cmp_u32(const void *a, const void *b)
-{
-    uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
-    return (x > y) - (x < y);
-}
-
 static int cmp_u64(const void *a, const void *b)
 {
     uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
@@ -84,22 +78,71 @@ int mdc__recolor_labels(const mdc__alloc *al, const uint32_t *tri, size_t nf,
 {
     uint32_t *uniq = NULL, *out = NULL, *color = NULL;
     uint64_t *slot_key = NULL, *pairs = NULL;
-    uint32_t *slot_lab = NULL, *stamp = NULL;
+    uint32_t *slot_lab = NULL, *stamp = NULL, *vlab = NULL;
+    unsigned char *vstate = NULL; /* per vertex: 0 no label yet, 1 one label, 2 more */
     size_t *adj_off = NULL, *uses = NULL;
-    size_t nu = 0, npairs = 0, cap = 0, mask, nslots, ne, maxdeg = 0, ncolors;
+    size_t nu = 0, npairs = 0, cap = 0, mask, nslots, ne, maxdeg = 0, ncolors, nvert = 0;
     int ok = 0;
 
     uniq = (uint32_t *)mdc__malloc_array(al, nf, sizeof *uniq);
     out = (uint32_t *)mdc__malloc_array(al, nf, sizeof *out);
     if (!uniq || !out) goto done;
-    for (size_t f = 0; f < nf; ++f) uniq[f] = labels[f];
-    qsort(uniq, nf, sizeof *uniq, cmp_u32);
-    for (size_t f = 0; f < nf; ++f)
-        if (uniq[f] != UINT32_MAX && (nu == 0 || uniq[nu - 1] != uniq[f])) uniq[nu++] = uniq[f];
+    /* the distinct labels, sorted: a radix sort (bytes from the lowest,
+     * `out` as its second buffer) costs a few passes where qsort cost
+     * log2(nf) compares a label */
+    {
+        uint32_t *src = uniq, *dst = out;
+        size_t n = 0;
+        for (size_t f = 0; f < nf; ++f)
+            if (labels[f] != UINT32_MAX) uniq[n++] = labels[f];
+        for (int shift = 0; shift < 32; shift += 8) {
+            size_t count[257] = {0};
+            uint32_t *tmp;
+            for (size_t i = 0; i < n; ++i) count[((src[i] >> shift) & 0xffu) + 1]++;
+            for (int b = 0; b < 256; ++b) count[b + 1] += count[b];
+            for (size_t i = 0; i < n; ++i) dst[count[(src[i] >> shift) & 0xffu]++] = src[i];
+            tmp = src;
+            src = dst;
+            dst = tmp;
+        }
+        /* four passes leave the sorted labels back in uniq */
+        for (size_t i = 0; i < n; ++i)
+            if (nu == 0 || uniq[nu - 1] != uniq[i]) uniq[nu++] = uniq[i];
+    }
+
+    /* Only an edge whose two ends each touch triangles of two labels can
+     * join two labels: the others are left out of the edge table, which
+     * on a mesh of few parts is then a small fraction of its edges. */
+    if (!mdc__mul_ok(nf, 3, &ne)) goto done;
+    for (size_t i = 0; i < ne; ++i)
+        if (tri[i] >= nvert) nvert = (size_t)tri[i] + 1;
+    vlab = (uint32_t *)mdc__malloc_array(al, nvert ? nvert : 1, sizeof *vlab);
+    vstate = (unsigned char *)mdc__calloc_array(al, nvert ? nvert : 1, 1);
+    if (!vlab || !vstate) goto done;
+    for (size_t f = 0; f < nf; ++f) {
+        uint32_t lab = labels[f];
+        if (lab == UINT32_MAX) continue;
+        for (int k = 0; k < 3; ++k) {
+            uint32_t v = tri[3 * f + (size_t)k];
+            if (vstate[v] == 0) {
+                vstate[v] = 1;
+                vlab[v] = lab;
+            } else if (vlab[v] != lab) {
+                vstate[v] = 2;
+            }
+        }
+    }
+    ne = 0;
+    for (size_t f = 0; f < nf; ++f) {
+        if (labels[f] == UINT32_MAX) continue;
+        for (int k = 0; k < 3; ++k) {
+            uint32_t a = tri[3 * f + (size_t)k], b = tri[3 * f + (size_t)(k + 1) % 3];
+            if (a != b && vstate[a] == 2 && vstate[b] == 2) ++ne;
+        }
+    }
 
     /* Edges to labels through an open-addressing table keyed by the sorted
      * vertex pair; an edge seen again with another label joins the two. */
-    if (!mdc__mul_ok(nf, 3, &ne)) goto done;
     nslots = 16;
     while (nslots < 2 * ne) {
         if (nslots > SIZE_MAX / 4) goto done;
@@ -117,7 +160,7 @@ int mdc__recolor_labels(const mdc__alloc *al, const uint32_t *tri, size_t nf,
             uint32_t a = tri[3 * f + (size_t)k], b = tri[3 * f + (size_t)(k + 1) % 3];
             uint64_t key;
             size_t h;
-            if (a == b) continue;
+            if (a == b || vstate[a] != 2 || vstate[b] != 2) continue;
             key = a < b ? ((uint64_t)a << 32 | b) : ((uint64_t)b << 32 | a);
             h = (size_t)mdc__hash64(key) & mask;
             while (slot_key[h] != UINT64_MAX && slot_key[h] != key) h = (h + 1) & mask;
@@ -194,6 +237,8 @@ done:
     mdc__free(al, slot_key);
     mdc__free(al, slot_lab);
     mdc__free(al, pairs);
+    mdc__free(al, vlab);
+    mdc__free(al, vstate);
     return ok;
 }
 
@@ -554,15 +599,23 @@ static void project_point(const ctx *c, const view *v, const double *p, double *
 static int clamp_span(double lo, double hi, int a, int b, int *i0, int *i1)
 {
     double f0, f1;
+    int c0, c1;
     if (!(lo <= hi)) return 0;
-    f0 = ceil(lo - 0.5);
-    f1 = floor(hi - 0.5);
-    if (!(f0 < (double)b) || !(f1 >= (double)a)) return 0;
+    f0 = lo - 0.5;
+    f1 = hi - 0.5;
+    /* ceil(f0) < b and floor(f1) >= a, for integers a and b */
+    if (!(f0 <= (double)(b - 1)) || !(f1 >= (double)a)) return 0;
     if (f0 < (double)a) f0 = (double)a;
     if (f1 > (double)(b - 1)) f1 = (double)(b - 1);
-    if (f0 > f1) return 0;
-    *i0 = (int)f0;
-    *i1 = (int)f1;
+    /* ceil and floor by truncation, the values being in range now: the
+     * library calls cost more than the rest of a small triangle's setup */
+    c0 = (int)f0;
+    if ((double)c0 < f0) ++c0;
+    c1 = (int)f1;
+    if ((double)c1 > f1) --c1;
+    if (c0 > c1) return 0;
+    *i0 = c0;
+    *i1 = c1;
     return 1;
 }
 
@@ -578,9 +631,9 @@ static void span_limit(double g, double w0, double ax, double *lo, double *hi)
 {
     double t = (-1e-9 - w0) / g + ax - 0.5;
     if (g > 0.0) {
-        if (t - 1.0 > *lo) *lo = floor(t - 1.0);
+        if (t - 1.0 > *lo) *lo = t - 1.0;
     } else if (g < 0.0) {
-        if (t + 1.0 < *hi) *hi = ceil(t + 1.0);
+        if (t + 1.0 < *hi) *hi = t + 1.0;
     }
 }
 
@@ -591,8 +644,8 @@ static void raster_triangle(ctx *c, const double *a, const double *b, const doub
                             uint32_t id, int cull)
 {
     double area, inv, ax, ay, bx, by, dx, dy;
-    int x0, x1, y0, y1;
-    double e1x, e1y, e2x, e2y, za, dzb, dzd;
+    int x0, x1, y0, y1, xs, xe;
+    double e1x, e1y, e2x, e2y, za, dzb, dzd, px, wb, wd;
     ax = a[0]; ay = a[1]; bx = b[0]; by = b[1]; dx = d[0]; dy = d[1];
     area = (bx - ax) * (dy - ay) - (by - ay) * (dx - ax);
     /* zero, NaN and infinite areas draw nothing */
@@ -624,10 +677,16 @@ static void raster_triangle(ctx *c, const double *a, const double *b, const doub
         span_limit(e1x, wb0, ax, &lo, &hi);
         span_limit(e2x, wd0, ax, &lo, &hi);
         span_limit(-(e1x + e2x), 1.0 - wb0 - wd0, ax, &lo, &hi);
+        /* lo and hi lie in [x0, x1] now: round them inwards */
         if (!(lo <= hi)) continue;
-        double px = (int)lo + 0.5 - ax, wb = e1x * px + wb0, wd = e2x * px + wd0;
-        for (int i = (int)lo - c->bx0, iend = (int)hi - c->bx0; i <= iend;
-             ++i, wb += e1x, wd += e2x) {
+        xs = (int)lo;
+        if ((double)xs < lo) ++xs;
+        xe = (int)hi;
+        if (xs > xe) continue;
+        px = xs + 0.5 - ax;
+        wb = e1x * px + wb0;
+        wd = e2x * px + wd0;
+        for (int i = xs - c->bx0, iend = xe - c->bx0; i <= iend; ++i, wb += e1x, wd += e2x) {
             /* a small negative slack closes hairline cracks between
              * neighbours without visibly growing triangles */
             if (wb >= -1e-9 && wd >= -1e-9 && wb + wd <= 1.0 + 1e-9) {
@@ -1294,10 +1353,9 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
         for (size_t f = 0; f < c->nf; ++f) {
             const uint32_t *t = c->tri + 3 * f;
             double n[3];
+            /* vok: the corner is finite (a triangle with three finite
+             * corners uses it), though this triangle may have another */
             if (!c->vok[t[0]] || !c->vok[t[1]] || !c->vok[t[2]]) continue;
-            if (!is_finite3(c->pos + 3 * (size_t)t[0]) || !is_finite3(c->pos + 3 * (size_t)t[1]) ||
-                !is_finite3(c->pos + 3 * (size_t)t[2]))
-                continue;
             cross_of(c, (uint32_t)f, n);
             for (int i = 0; i < 3; ++i)
                 for (int k = 0; k < 3; ++k) c->vnormal[3 * (size_t)t[i] + (size_t)k] += n[k];
