@@ -275,6 +275,82 @@ static void make_grid(int w, int h, double *pos, uint32_t *tri)
         }
 }
 
+TEST(equal_depths_go_to_the_lower_triangle_id_in_every_band)
+{
+    /* a tall quad drawn twice at the same depth: red as two halves, then
+     * blue whole. Every covered pixel is red, in all the bands of a tall
+     * supersampled image, though in the lower half's bands the blue quad
+     * (listed from the first band on) comes before the red half (listed
+     * from the middle). Rows 550 to 5450 are covered. */
+    const double pos[] = {-1, -125, 0, 1, -125, 0, 1, 0, 0, -1, 0, 0, 1, 125, 0, -1, 125, 0};
+    const uint32_t tri[] = {3, 2, 4, 3, 4, 5, 0, 1, 2, 0, 2, 3, 0, 1, 4, 0, 4, 5};
+    const unsigned char rgb[] = {255, 0, 0, 255, 0, 0, 255, 0, 0, 255, 0, 0, 0, 0, 255, 0, 0, 255};
+    mdc_render_params p;
+    mdc_image im;
+    unsigned char c[3];
+    base_params(&p, 48, 6000);
+    p.shading = MDC_SHADING_NONE;
+    p.supersample = 3;
+    p.face_rgb = rgb;
+    ASSERT_STATUS(mdc_render(pos, 6, tri, 6, &p, &im, NULL), MDC_OK);
+    for (uint32_t y = 620; y < 5380; y += 7) {
+        pixel(&im, 24, y, c);
+        ASSERT_EQ(c[0], 255);
+        ASSERT_EQ(c[2], 0);
+    }
+    mdc_image_free(&im);
+}
+
+TEST(pixels_written_at_once_match_the_per_sample_path)
+{
+    /* A labelled, bumpy grid with outlines: drawn alone, most pixels take
+     * the short path to the output; with a line of width 0 (which draws
+     * nothing) every pixel goes through the samples. The pictures must be
+     * equal, and hold outline pixels for the comparison to mean anything. */
+    enum { W = 16, H = 12 };
+    double pos[3 * (W + 1) * (H + 1)], lp[6];
+    uint32_t tri[6 * W * H], labels[2 * W * H], seg[2] = {0, 1};
+    make_grid(W, H, pos, tri);
+    for (int i = 0; i < (W + 1) * (H + 1); ++i)
+        pos[3 * i + 2] = 0.8 * sin(0.7 * pos[3 * i]) * cos(0.5 * pos[3 * i + 1]);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x)
+            labels[2 * (y * W + x)] = labels[2 * (y * W + x) + 1] = (uint32_t)((x / 5) + 4 * (y / 4));
+    memcpy(lp, pos, 3 * sizeof *lp);             /* two mesh vertices: the fit */
+    memcpy(lp + 3, pos + 3 * W, 3 * sizeof *lp); /* stays the same */
+    for (int proj = 0; proj < 2; ++proj) {
+        mdc_render_params p;
+        mdc_image a, b;
+        size_t differ = 0, dark = 0;
+        base_params(&p, 200, 150);
+        p.azimuth = 25.0;
+        p.elevation = 35.0;
+        p.supersample = 3;
+        p.outlines = 1;
+        p.face_labels = labels;
+        p.recolor_labels = 1;
+        p.projection = proj ? MDC_PROJECTION_PERSPECTIVE : MDC_PROJECTION_ORTHOGRAPHIC;
+        ASSERT_STATUS(mdc_render(pos, (W + 1) * (H + 1), tri, 2 * W * H, &p, &a, NULL), MDC_OK);
+        p.line_points = lp;
+        p.line_point_count = 2;
+        p.line_segments = seg;
+        p.line_segment_count = 1;
+        p.line_style[0].width = 0.0;
+        ASSERT_STATUS(mdc_render(pos, (W + 1) * (H + 1), tri, 2 * W * H, &p, &b, NULL), MDC_OK);
+        for (uint32_t y = 0; y < a.height; ++y)
+            for (uint32_t x = 0; x < a.width; ++x) {
+                const unsigned char *pa = a.pixels + (size_t)y * a.stride + 4 * (size_t)x;
+                const unsigned char *pb = b.pixels + (size_t)y * b.stride + 4 * (size_t)x;
+                differ += memcmp(pa, pb, 4) != 0;
+                dark += pa[0] < 60 && pa[1] < 60 && pa[2] < 60;
+            }
+        mdc_image_free(&a);
+        mdc_image_free(&b);
+        ASSERT_EQ(differ, (size_t)0);
+        ASSERT_GE(dark, (size_t)100);
+    }
+}
+
 TEST(recolouring_gives_neighbours_different_palette_indices)
 {
     enum { W = 12, H = 9 };
@@ -604,6 +680,8 @@ int main(void)
     RUN(bands_and_supersampling_leave_no_seams);
     RUN(grid_of_views_puts_one_view_in_each_cell);
     RUN(z_buffer_hides_the_back_triangle_in_any_order);
+    RUN(equal_depths_go_to_the_lower_triangle_id_in_every_band);
+    RUN(pixels_written_at_once_match_the_per_sample_path);
     RUN(back_faces_are_culled_only_when_asked);
     RUN(different_labels_get_clearly_different_colours);
     RUN(palette_separates_neighbouring_labels);
