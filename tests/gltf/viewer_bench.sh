@@ -21,13 +21,13 @@ for ((i = 1; i <= runs; ++i)); do
     --window-size="${size/x/,}" --enable-logging=stderr --v=0 "file://$page#bench" 2>"$work/log" >/dev/null &
   pid=$!
   for ((t = 0; t < 600; ++t)); do
-    grep -q 'bench open_ms' "$work/log" && break
+    grep -aq 'bench open_ms=[0-9]' "$work/log" && break
     sleep 1
   done
   kill "$pid" 2>/dev/null || true
   wait "$pid" 2>/dev/null || true
-  line=$(grep -o 'bench open_ms=[^"]*' "$work/log" | head -1 || true)
-  [ -n "$line" ] || { echo "run $i: no result (see the page's console)"; continue; }
+  line=$(grep -ao 'bench open_ms=[0-9][^"]*' "$work/log" | head -1 || true)
+  [ -n "$line" ] || { echo "run $i: no result; the browser's log:"; tail -5 "$work/log"; continue; }
   echo "run $i: ${line#bench }"
   echo "${line#bench }" >>"$work/results"
 done
