@@ -93,8 +93,10 @@ int mdc__recolor_labels(const mdc__alloc *al, const uint32_t *tri, size_t nf,
     {
         uint32_t *src = uniq, *dst = out;
         size_t n = 0;
+        /* a run of equal labels (faces of a part often come together)
+         * adds one entry: sorting then removing repeats is unchanged */
         for (size_t f = 0; f < nf; ++f)
-            if (labels[f] != UINT32_MAX) uniq[n++] = labels[f];
+            if (labels[f] != UINT32_MAX && (n == 0 || uniq[n - 1] != labels[f])) uniq[n++] = labels[f];
         for (int shift = 0; shift < 32; shift += 8) {
             size_t count[257] = {0};
             uint32_t *tmp;
@@ -222,8 +224,16 @@ int mdc__recolor_labels(const mdc__alloc *al, const uint32_t *tri, size_t nf,
         color[u] = (uint32_t)best;
         uses[best]++;
     }
-    for (size_t f = 0; f < nf; ++f)
-        out[f] = labels[f] == UINT32_MAX ? UINT32_MAX : color[find_u32(uniq, nu, labels[f])];
+    {
+        uint32_t last = UINT32_MAX, last_color = UINT32_MAX;
+        for (size_t f = 0; f < nf; ++f) {
+            if (labels[f] != UINT32_MAX && labels[f] != last) {
+                last = labels[f];
+                last_color = color[find_u32(uniq, nu, last)];
+            }
+            out[f] = labels[f] == UINT32_MAX ? UINT32_MAX : last_color;
+        }
+    }
     *out_labels = out;
     out = NULL;
     ok = 1;
@@ -623,13 +633,13 @@ static double min3(double a, double b, double c) { return a < b ? (a < c ? a : c
 static double max3(double a, double b, double c) { return a > b ? (a > c ? a : c) : (b > c ? b : c); }
 
 /* Narrows [*lo, *hi] (sample columns) to the columns where g * px + w0 >=
- * -slack can hold, px being the column's centre minus ax; the bounds are
- * widened by a sample so that rounding cannot cut a sample the test per
- * sample would keep. NaN and infinite quotients leave the bounds as they
- * are. */
-static void span_limit(double g, double w0, double ax, double *lo, double *hi)
+ * -slack can hold, px being the column's centre minus ax (inv_g = 1 / g);
+ * the bounds are widened by a sample so that rounding cannot cut a sample
+ * the test per sample would keep. NaN and infinite bounds leave them as
+ * they are. */
+static void span_limit(double g, double inv_g, double w0, double ax, double *lo, double *hi)
 {
-    double t = (-1e-9 - w0) / g + ax - 0.5;
+    double t = (-1e-9 - w0) * inv_g + ax - 0.5;
     if (g > 0.0) {
         if (t - 1.0 > *lo) *lo = t - 1.0;
     } else if (g < 0.0) {
@@ -645,7 +655,7 @@ static void raster_triangle(ctx *c, const double *a, const double *b, const doub
 {
     double area, inv, ax, ay, bx, by, dx, dy;
     int x0, x1, y0, y1, xs, xe;
-    double e1x, e1y, e2x, e2y, za, dzb, dzd, px, wb, wd;
+    double e1x, e1y, e2x, e2y, za, dzb, dzd, px, wb, wd, i1, i2, i3;
     ax = a[0]; ay = a[1]; bx = b[0]; by = b[1]; dx = d[0]; dy = d[1];
     area = (bx - ax) * (dy - ay) - (by - ay) * (dx - ax);
     /* zero, NaN and infinite areas draw nothing */
@@ -668,15 +678,18 @@ static void raster_triangle(ctx *c, const double *a, const double *b, const doub
     e1y = -(dx - ax) * inv;
     e2x = -(by - ay) * inv;
     e2y = (bx - ax) * inv;
+    i1 = 1.0 / e1x;
+    i2 = 1.0 / e2x;
+    i3 = -1.0 / (e1x + e2x);
     for (int y = y0; y <= y1; ++y) {
         double py = y + 0.5 - ay, wb0 = e1y * py, wd0 = e2y * py, lo = x0, hi = x1;
         float *zrow = c->z + (size_t)(y - c->by0) * (size_t)c->bw;
         uint32_t *irow = c->id + (size_t)(y - c->by0) * (size_t)c->bw;
         /* the columns the three edge tests can pass, so that the loop
          * below visits the triangle's span rather than its bounding box */
-        span_limit(e1x, wb0, ax, &lo, &hi);
-        span_limit(e2x, wd0, ax, &lo, &hi);
-        span_limit(-(e1x + e2x), 1.0 - wb0 - wd0, ax, &lo, &hi);
+        span_limit(e1x, i1, wb0, ax, &lo, &hi);
+        span_limit(e2x, i2, wd0, ax, &lo, &hi);
+        span_limit(-(e1x + e2x), i3, 1.0 - wb0 - wd0, ax, &lo, &hi);
         /* lo and hi lie in [x0, x1] now: round them inwards */
         if (!(lo <= hi)) continue;
         xs = (int)lo;
@@ -1274,8 +1287,9 @@ static int tri_bands(const ctx *c, const view *v, size_t f, int rows, int halo, 
     const uint32_t *t = c->tri + 3 * f;
     const double *a = c->scr + 3 * (size_t)t[0], *b = c->scr + 3 * (size_t)t[1],
                  *d = c->scr + 3 * (size_t)t[2];
-    int x0, x1, y0, y1;
-    if (!clamp_span(min3(a[0], b[0], d[0]), max3(a[0], b[0], d[0]), v->vx0, v->vx1, &x0, &x1) ||
+    int y0, y1;
+    /* off the viewport's columns: a cheap test, the raster clamps */
+    if (!(max3(a[0], b[0], d[0]) >= v->vx0 && min3(a[0], b[0], d[0]) < v->vx1) ||
         !clamp_span(min3(a[1], b[1], d[1]), max3(a[1], b[1], d[1]), v->vy0, v->vy1, &y0, &y1))
         return 0;
     *b0 = y0 - halo - v->vy0 < 0 ? 0 : (y0 - halo - v->vy0) / rows;
@@ -1463,15 +1477,21 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
              * triangles that reach it, not all of them. */
             nbands = (v.vy1 - v.vy0 + band_rows - 1) / band_rows;
             memset(c->band_off, 0, ((size_t)nbands + 1) * sizeof *c->band_off);
-            for (size_t f = 0; f < c->nf; ++f)
-                if (tri_bands(c, &v, f, band_rows, halo, nbands, &b0, &b1)) c->band_off[b0 + 1]++;
+            /* `active` holds each triangle's first band until the lists
+             * are built (bands number at most the height, below 2^16) */
+            for (size_t f = 0; f < c->nf; ++f) {
+                c->active[f] = UINT32_MAX;
+                if (tri_bands(c, &v, f, band_rows, halo, nbands, &b0, &b1)) {
+                    c->active[f] = (uint32_t)b0;
+                    c->band_off[b0 + 1]++;
+                }
+            }
             for (int b = 0; b < nbands; ++b) {
                 c->band_off[b + 1] += c->band_off[b];
                 c->band_next[b] = c->band_off[b];
             }
             for (size_t f = 0; f < c->nf; ++f)
-                if (tri_bands(c, &v, f, band_rows, halo, nbands, &b0, &b1))
-                    c->order[c->band_next[b0]++] = (uint32_t)f;
+                if (c->active[f] != UINT32_MAX) c->order[c->band_next[c->active[f]]++] = (uint32_t)f;
             for (int b = 0; b < nbands; ++b) {
                 int y0 = v.vy0 + b * band_rows, y1 = y0 + band_rows;
                 size_t nb, keep = 0;
