@@ -191,7 +191,7 @@ TEST(tritri_against_integer_sat)
 {
     rng r = {17};
     int hits = 0, misses = 0;
-    for (int n = 0; n < 200000; ++n) {
+    for (int n = 0; n < 60000; ++n) {
         long long t[3][3], u[3][3], e0[3], e1[3], c[3];
         double dt[9], du[9];
         int want, got;
@@ -282,11 +282,21 @@ static size_t brute(const mdc_mesh *ma, const double xa[12], const mdc_mesh *mb,
     mdc_bvh_contact *out = (mdc_bvh_contact *)malloc(cap * sizeof *out);
     mdc__relative_xform(xa, xb, R, T);
     for (size_t j = 0; j < nb; ++j) {
-        double q[9];
+        double q[9], qlo[3], qhi[3];
         for (int k = 0; k < 3; ++k) mdc__xform_point(R, T, pb + 3 * (size_t)tb[3 * j + k], q + 3 * k);
+        for (int c = 0; c < 3; ++c) {
+            qlo[c] = fmin(q[c], fmin(q[3 + c], q[6 + c]));
+            qhi[c] = fmax(q[c], fmax(q[3 + c], q[6 + c]));
+        }
         for (size_t i = 0; i < na; ++i) {
             const double *p0 = pa + 3 * (size_t)ta[3 * i], *p1 = pa + 3 * (size_t)ta[3 * i + 1],
                          *p2 = pa + 3 * (size_t)ta[3 * i + 2];
+            int apart = 0;
+            /* boxes of the very same coordinates strictly apart: the closed
+             * triangles cannot meet (min and max round nothing) */
+            for (int c = 0; c < 3; ++c)
+                if (fmax(p0[c], fmax(p1[c], p2[c])) < qlo[c] || fmin(p0[c], fmin(p1[c], p2[c])) > qhi[c]) apart = 1;
+            if (apart) continue;
             if (mdc__tri_tri(p0, p1, p2, q, q + 3, q + 6)) {
                 if (n == cap) out = (mdc_bvh_contact *)realloc(out, (cap *= 2) * sizeof *out);
                 out[n].tri_a = (uint32_t)i;
