@@ -12,7 +12,8 @@ set -euo pipefail
 page=$(realpath "$1"); runs=${2:-3}; size=${3:-1024x768}
 chromium=$(command -v chromium || command -v chromium-browser || true)
 [ -n "$chromium" ] || { echo "chromium is not installed"; exit 77; }
-work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+# beside the page, not in /tmp, which other jobs on a shared machine may sweep
+work=$(mktemp -d "$(dirname "$page")/viewer_bench.XXXXXX"); trap 'rm -rf "$work"' EXIT
 for ((i = 1; i <= runs; ++i)); do
   rm -rf "$work/profile"
   "$chromium" --headless --no-sandbox --disable-gpu --disable-quic --no-first-run \
