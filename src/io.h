@@ -73,6 +73,7 @@ mdc_status mdc__in_lines_ex(mdc__in *in, size_t max_line, char comment, int join
 /* Text readers call this before the first line: when the first line end
  * of the input is a lone '\r' (classic Mac OS), every '\r' reads as '\n'
  * from here on (a "\r\n" later in such a file gives an empty line more).
+ * It looks only as far as the window reaches (1 MiB of a file).
  * mdc__in_text_end frees what the switch allocated; call it on every way
  * out once begin has returned. MDC_OK, MDC_ERROR_IO or
  * MDC_ERROR_OUT_OF_MEMORY. */
