@@ -781,15 +781,19 @@ typedef struct tri_shade {
     double nw[3];               /* unit face normal in the world, toward the eye */
     double base[3];             /* face colour in linear light */
     unsigned char flat[3];      /* the sample colour with the face normal */
+    /* orthographic smooth shading: the barycentric weights of corners 1
+     * and 2 as planes in screen space (w = x * [0] + y * [1] + [2]), and
+     * the normal at corner 0, its differences to corners 1 and 2 (turned
+     * toward the eye) and the face normal, in view coordinates */
+    int planes;
+    double wb_plane[3], wd_plane[3];
+    double n0v[3], dn1v[3], dn2v[3], nwv[3];
 } tri_shade;
 
-static void light_rgb(const ctx *c, const view *v, const tri_shade *ts, const double *nw,
-                      unsigned char *out)
+/* Colour under the lights of a unit normal in view coordinates. */
+static void light_view(const ctx *c, const tri_shade *ts, const double *n, unsigned char *out)
 {
-    double n[3], nd, diff, spec, amb = 0.16, kd = 0.84;
-    n[0] = dot3(v->right, nw);
-    n[1] = dot3(v->up, nw);
-    n[2] = dot3(v->back, nw);
+    double nd, diff, spec, amb = 0.16, kd = 0.84;
     nd = dot3(n, c->light);
     diff = 0.7 * (nd > 0.0 ? nd : 0.0) + 0.3 * (n[2] > 0.0 ? n[2] : 0.0);
     nd = dot3(n, c->half);
@@ -801,6 +805,21 @@ static void light_rgb(const ctx *c, const view *v, const tri_shade *ts, const do
     spec *= spec; /* ^32 */
     spec *= 0.10;
     for (int k = 0; k < 3; ++k) out[k] = lin_to_srgb8(c, ts->base[k] * (amb + kd * diff) + spec);
+}
+
+static void to_view(const view *v, const double *w, double *n)
+{
+    n[0] = dot3(v->right, w);
+    n[1] = dot3(v->up, w);
+    n[2] = dot3(v->back, w);
+}
+
+static void light_rgb(const ctx *c, const view *v, const tri_shade *ts, const double *nw,
+                      unsigned char *out)
+{
+    double n[3];
+    to_view(v, nw, n);
+    light_view(c, ts, n, out);
 }
 
 static void prepare_triangle(const ctx *c, const view *v, uint32_t t, tri_shade *ts)
@@ -829,6 +848,28 @@ static void prepare_triangle(const ctx *c, const view *v, uint32_t t, tri_shade 
         ts->nw[2] = -ts->nw[2];
     }
     if (c->p->shading == MDC_SHADING_FLAT || !c->vnormal) light_rgb(c, v, ts, ts->nw, ts->flat);
+    ts->planes = c->p->shading == MDC_SHADING_SMOOTH && c->vnormal && !v->persp;
+    if (ts->planes) {
+        const double *s0 = ts->s0, *s1 = ts->s1, *s2 = ts->s2;
+        const double *m0 = c->vnormal + 3 * (size_t)ts->f[0], *m1 = c->vnormal + 3 * (size_t)ts->f[1],
+                     *m2 = c->vnormal + 3 * (size_t)ts->f[2];
+        double sign = ts->area > 0.0 ? -1.0 : 1.0, d1[3], d2[3], a0[3];
+        ts->wb_plane[0] = (s2[1] - s0[1]) / ts->area;
+        ts->wb_plane[1] = -(s2[0] - s0[0]) / ts->area;
+        ts->wb_plane[2] = -(s0[0] * ts->wb_plane[0] + s0[1] * ts->wb_plane[1]);
+        ts->wd_plane[0] = -(s1[1] - s0[1]) / ts->area;
+        ts->wd_plane[1] = (s1[0] - s0[0]) / ts->area;
+        ts->wd_plane[2] = -(s0[0] * ts->wd_plane[0] + s0[1] * ts->wd_plane[1]);
+        for (int k = 0; k < 3; ++k) {
+            a0[k] = sign * m0[k];
+            d1[k] = sign * (m1[k] - m0[k]);
+            d2[k] = sign * (m2[k] - m0[k]);
+        }
+        to_view(v, a0, ts->n0v);
+        to_view(v, d1, ts->dn1v);
+        to_view(v, d2, ts->dn2v);
+        to_view(v, ts->nw, ts->nwv);
+    }
 }
 
 /* Colour of triangle ts at the sample position (sx, sy). */
@@ -838,6 +879,23 @@ static void shade_at(const ctx *c, const view *v, const tri_shade *ts, double sx
     const double *s0 = ts->s0, *s1 = ts->s1, *s2 = ts->s2;
     if (c->p->shading != MDC_SHADING_SMOOTH || !c->vnormal) {
         memcpy(out, ts->flat, 3);
+    } else if (ts->planes) {
+        /* the weights are affine in screen space: the normal is the
+         * corners' blend, whose scale the normalization drops */
+        double wb = ts->wb_plane[0] * sx + ts->wb_plane[1] * sy + ts->wb_plane[2];
+        double wd = ts->wd_plane[0] * sx + ts->wd_plane[1] * sy + ts->wd_plane[2], n[3], l;
+        for (int k = 0; k < 3; ++k) n[k] = ts->n0v[k] + wb * ts->dn1v[k] + wd * ts->dn2v[k];
+        l = sqrt(dot3(n, n));
+        if (l > 0.0 && isfinite(l)) {
+            double inv = 1.0 / l;
+            n[0] *= inv;
+            n[1] *= inv;
+            n[2] *= inv;
+        }
+        if (l > 0.0 && isfinite(l) && dot3(n, ts->nwv) > 0.2)
+            light_view(c, ts, n, out);
+        else
+            light_view(c, ts, ts->nwv, out);
     } else {
         const uint32_t *f = ts->f;
         double area = ts->area;
