@@ -502,7 +502,7 @@ static int check_outputs(const options *o)
             return complain(EXIT_BAD_INPUT, "%s needs the %s stage, but --last-stage is %s", need[i].option,
                             mdc_stage_name(need[i].needs), mdc_stage_name(last));
     if (o->out_mesh && mdc_format_from_path(o->out_mesh) == MDC_FORMAT_AUTO)
-        return complain(EXIT_BAD_INPUT, "-o %s: the extension names no format (.ply, .obj, .off or .stl)",
+        return complain(EXIT_BAD_INPUT, "-o %s: the extension names no format (.ply, .obj, .off, .stl, .glb or .gltf)",
                         o->out_mesh);
     if (o->out_json && o->out_profile && strcmp(o->out_json, "-") == 0 && strcmp(o->out_profile, "-") == 0)
         return complain(EXIT_USAGE, "--json and --profile cannot both write to stdout");
