@@ -585,7 +585,8 @@ mdc_status mdc__write_gltf(const mdc_mesh *m, mdc_format format, const uint32_t 
     if (mj.ng) {
         js(&j, ",\"meshes\":[");
         for (size_t gi = 0; gi < mj.ng; ++gi) {
-            js(&j, gi ? ",{\"primitives\":[{\"attributes\":{\"POSITION\":" : "{\"primitives\":[{\"attributes\":{\"POSITION\":");
+            if (gi) js(&j, ",");
+            js(&j, "{\"primitives\":[{\"attributes\":{\"POSITION\":");
             ju(&j, 3 * gi);
             js(&j, ",\"NORMAL\":");
             ju(&j, 3 * gi + 1);
@@ -729,7 +730,8 @@ mdc_status mdc_skeleton_write(const mdc_decomp *decomp, mdc_format format, const
         js(&j, ",\"meshes\":[{\"name\":\"skeleton\",\"primitives\":[");
         for (int k = 0; k < 2; ++k) {
             if (!lj.count[k]) continue;
-            js(&j, acc > 1 ? ",{\"attributes\":{\"POSITION\":0},\"indices\":" : "{\"attributes\":{\"POSITION\":0},\"indices\":");
+            if (acc > 1) js(&j, ",");
+            js(&j, "{\"attributes\":{\"POSITION\":0},\"indices\":");
             ju(&j, (uint64_t)acc++);
             js(&j, ",\"material\":");
             ju(&j, (uint64_t)mat++);

@@ -388,9 +388,8 @@ static int check_mesh_file(const unsigned char *data, size_t size, const mdc_mes
         for (size_t i = 0; i < nf; ++i)
             if (i == 0 || distinct[i] != distinct[ndistinct - 1]) distinct[ndistinct++] = distinct[i];
     }
-    if (nkids_expected(labels, nf, ndistinct) != (size_t)(jget(d, jat(d, jget(d, g.root, "nodes"), 0), "children") >= 0
-                                                            ? d->v[jget(d, jat(d, jget(d, g.root, "nodes"), 0), "children")].count
-                                                            : 0)) {
+    kids = jget(d, jat(d, jget(d, g.root, "nodes"), 0), "children");
+    if (nkids_expected(labels, nf, ndistinct) != (size_t)(kids >= 0 ? d->v[kids].count : 0)) {
         TEST_FAIL_AT_("the root has not one child per label");
         goto out;
     }
