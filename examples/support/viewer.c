@@ -3,6 +3,7 @@
  * title and the two .glb files in base64. */
 #include "viewer.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -53,6 +54,56 @@ static void put_base64(FILE *f, const unsigned char *d, size_t n)
             k = 0;
         }
     }
+}
+
+static void put_num(FILE *f, double v)
+{
+    if (isfinite(v)) fprintf(f, "%.6g", v);
+    else fputs("null", f);
+}
+
+/* The sweep profile F(t) of each component's branch, as JSON: a click on
+ * a part shows where along its branch the cut fell. Numbers are printed in
+ * the C locale, which this program never changes. */
+static void put_profiles(FILE *f, const mdc_decomp *dc)
+{
+    size_t nc = dc ? mdc_decomp_component_count(dc) : 0, nb = dc ? mdc_decomp_branch_count(dc) : 0;
+    fputs("{\"components\":[", f);
+    for (size_t c = 0; c < nc; ++c) {
+        mdc_component_info ci;
+        ci.struct_size = sizeof ci;
+        if (c) fputc(',', f);
+        if (mdc_decomp_get_component(dc, c, &ci) != MDC_OK || ci.branch == MDC_MESH_NONE || ci.branch >= nb) {
+            fputs("null", f);
+            continue;
+        }
+        fprintf(f, "{\"branch\":%lu,\"t0\":", (unsigned long)ci.branch);
+        put_num(f, ci.t_begin);
+        fputs(",\"t1\":", f);
+        put_num(f, ci.t_end);
+        fputc('}', f);
+    }
+    fputs("],\"branches\":[", f);
+    for (size_t b = 0; b < nb; ++b) {
+        size_t n = 0;
+        const mdc_sweep_sample *s = mdc_decomp_sweep_samples(dc, b, &n);
+        if (b) fputc(',', f);
+        fputs("{\"t\":[", f);
+        for (size_t i = 0; s && i < n; ++i) {
+            if (i) fputc(',', f);
+            put_num(f, s[i].t);
+        }
+        fputs("],\"f\":[", f);
+        for (size_t i = 0; s && i < n; ++i) {
+            if (i) fputc(',', f);
+            put_num(f, s[i].f);
+        }
+        fputs("],\"critical\":[", f);
+        for (size_t i = 0, k = 0; s && i < n; ++i)
+            if (s[i].critical) fprintf(f, k++ ? ",%zu" : "%zu", i);
+        fputs("]}", f);
+    }
+    fputs("]}", f);
 }
 
 static void put_escaped(FILE *f, const char *s)
@@ -107,6 +158,9 @@ int mdx_viewer_write_html(const char *path, const mdc_mesh *mesh, const uint32_t
         } else if (strncmp(m, "@MDC_MESH@", 10) == 0) {
             put_base64(f, glb.data, glb.size);
             p = m + 10;
+        } else if (strncmp(m, "@MDC_PROFILES@", 14) == 0) {
+            put_profiles(f, decomp);
+            p = m + 14;
         } else if (strncmp(m, "@MDC_SKELETON@", 14) == 0) {
             put_base64(f, skel.data, skel.size);
             p = m + 14;
