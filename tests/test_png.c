@@ -526,6 +526,37 @@ TEST(large_images_use_several_blocks_of_every_kind)
     free(grad);
 }
 
+TEST(repeats_beyond_long_matches_are_found_at_every_level)
+{
+    /* 40 rows of noise, then the same 40 again and again: each repeat is
+     * 40 rows back (24,040 bytes), inside what was itself matched, and
+     * positions inside long matches are not all chained. At every level
+     * the stream must still find the repeats (the file well under a third
+     * of the stored one) and decode to the same rows */
+    uint32_t w = 200, h = 200;
+    size_t stride = 3 * (size_t)w, stored = 0;
+    unsigned char *px = make_image(w, 40, 3, stride, PAT_NOISE), *img = (unsigned char *)malloc(stride * h);
+    mdc_png_params p;
+    decoded d;
+    ASSERT_TRUE(img != NULL);
+    for (uint32_t y = 0; y < h; ++y) memcpy(img + y * stride, px + (y % 40) * stride, stride);
+    MDC_PNG_PARAMS_INIT(&p);
+    p.filter = 0;
+    p.level = 0;
+    ASSERT_TRUE(roundtrip(img, w, h, stride, 3, &p, &d, &stored));
+    free(d.px);
+    for (int level = 1; level <= 9; ++level) {
+        size_t bytes = 0;
+        p.level = level;
+        ASSERT_TRUE(roundtrip(img, w, h, stride, 3, &p, &d, &bytes));
+        free(d.px);
+        if (bytes * 3 >= stored) printf("  level %d: %zu bytes of %zu stored\n", level, bytes, stored);
+        ASSERT_TRUE(bytes * 3 < stored);
+    }
+    free(px);
+    free(img);
+}
+
 TEST(colour_type_follows_alpha)
 {
     unsigned char *px = make_image(20, 10, 4, 80, PAT_FLAT);
@@ -661,6 +692,7 @@ int main(int argc, char **argv)
     RUN(checksums_match_independent_code);
     RUN(every_level_filter_and_pattern_round_trips);
     RUN(large_images_use_several_blocks_of_every_kind);
+    RUN(repeats_beyond_long_matches_are_found_at_every_level);
     RUN(colour_type_follows_alpha);
     RUN(output_is_deterministic);
     RUN(bad_arguments_and_sink_failures);
