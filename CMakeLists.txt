@@ -62,6 +62,7 @@ set(MDC_SOURCES
   src/io_off.c
   src/io_ply.c
   src/io_stl.c
+  src/io_gltf.c
   src/io_seg.c
   src/shapes.c
   src/shapes_rev.c
@@ -80,6 +81,11 @@ set(MDC_SOURCES
   src/decompose.c
   src/render.c
   src/png.c
+  # collision (paper sec. 7): volumes, builders, traversal, triangle test
+  src/collide/volumes.c
+  src/collide/build.c
+  src/collide/traverse.c
+  src/collide/tritri.c
 )
 
 add_library(meshdecomp_objects OBJECT ${MDC_SOURCES})

@@ -22,6 +22,7 @@
 #include "meshdecomp/meshdecomp_experimental.h"
 #include "picture.h"
 #include "plot.h"
+#include "viewer.h"
 
 #include <errno.h>
 #include <math.h>
@@ -75,6 +76,7 @@ typedef struct options {
     const char *out_plot;
     const char *out_render;
     const char *render_labels; /* --render-labels: a .seg to colour by */
+    const char *out_html;
     mdx_render_options render;
     int skeleton_overlay;
     int color_by;
@@ -93,6 +95,7 @@ enum {
     OPT_PROFILE,
     OPT_PLOT,
     OPT_RENDER,
+    OPT_HTML,
     OPT_VIEW,
     OPT_SIZE,
     OPT_VIEWS,
@@ -137,11 +140,12 @@ typedef struct option_row {
 static const option_row option_table[] = {
     {NULL, NULL, OPT_HEADING, "Outputs (none given: a summary on stdout):"},
     {"-o", "OUT", OPT_OUT, "the mesh coloured by component: .ply (face colours and a label property), .obj "
-                           "(g component_K groups), .off (face colours), .stl (geometry only)"},
+                           "(g component_K groups), .off (face colours), .stl (geometry only), .glb or .gltf (a node, mesh "
+                           "and material per component; --up names the up axis)"},
     {"--seg", "OUT.seg", OPT_SEG, "one component label per input face, 0-based, in input face order"},
     {"--skeleton", "OUT.obj", OPT_SKELETON,
      "the skeleton: v and l lines in groups skeletal, virtual and tree (the tree edges again), in the "
-     "mesh's coordinates"},
+     "mesh's coordinates; .glb or .gltf: LINES, skeletal and virtual edges apart"},
     {"--json", "OUT.json", OPT_JSON, "counts, components, branches, timings and parameters ('-': stdout)"},
     {"--profile", "OUT.csv", OPT_PROFILE,
      "the sweep samples as CSV, columns branch,t,F,H,critical and then F_smooth, "
@@ -149,6 +153,9 @@ static const option_row option_table[] = {
     {"--plot", "OUT.svg", OPT_PLOT, "F(t) of each branch with its critical points and H(t)"},
     {NULL, NULL, OPT_HEADING, "Pictures:"},
     {"--render", "OUT.png", OPT_RENDER, "a picture of the input, coloured as --color-by says"},
+    {"--html", "OUT.html", OPT_HTML,
+     "one self-contained page that shows the parts in a browser, offline: turn, zoom, point at a part, "
+     "hide it or show it alone, show the skeleton"},
     {"--color-by", "KIND", OPT_COLOR_BY,
      "component (default), branch (the branch whose ATL holds each face; one more colour for the "
      "faces of skeleton edges in no branch) or none"},
@@ -377,6 +384,7 @@ static int apply_option(options *o, const option_row *row, const char *v)
     case OPT_PLOT: o->out_plot = v; return 0;
     case OPT_RENDER: o->out_render = v; return 0;
     case OPT_RENDER_LABELS: o->render_labels = v; return 0;
+    case OPT_HTML: o->out_html = v; return 0;
     case OPT_OVERLAY: o->skeleton_overlay = 1; return 0;
     case OPT_SPLIT: o->decomp.split_cut_triangles = 1; return 0;
     case OPT_PAPER_ONLY: o->decomp.paper_only = 1; return 0;
@@ -515,6 +523,7 @@ static int check_outputs(const options *o)
     } need[] = {
         {o->out_mesh, "-o", MDC_STAGE_COMPONENTS},
         {o->out_seg, "--seg", MDC_STAGE_COMPONENTS},
+        {o->out_html, "--html", MDC_STAGE_COMPONENTS},
         {o->out_profile, "--profile", MDC_STAGE_SWEEP},
         {o->out_plot, "--plot", MDC_STAGE_SWEEP},
         {o->out_render && o->color_by == COLOR_COMPONENT ? o->out_render : NULL, "--render --color-by component",
@@ -527,7 +536,7 @@ static int check_outputs(const options *o)
             return complain(EXIT_BAD_INPUT, "%s needs the %s stage, but --last-stage is %s", need[i].option,
                             mdc_stage_name(need[i].needs), mdc_stage_name(last));
     if (o->out_mesh && mdc_format_from_path(o->out_mesh) == MDC_FORMAT_AUTO)
-        return complain(EXIT_BAD_INPUT, "-o %s: the extension names no format (.ply, .obj, .off or .stl)",
+        return complain(EXIT_BAD_INPUT, "-o %s: the extension names no format (.ply, .obj, .off, .stl, .glb or .gltf)",
                         o->out_mesh);
     if (o->out_json && o->out_profile && strcmp(o->out_json, "-") == 0 && strcmp(o->out_profile, "-") == 0)
         return complain(EXIT_USAGE, "--json and --profile cannot both write to stdout");
@@ -603,6 +612,7 @@ typedef struct run {
     const mdc_mesh *mesh;
     const mdc_decomp *decomp;
     double t_load, t_decompose, t_outputs;
+    mdc_write_params write; /* glTF: up_axis from --up */
 } run;
 
 static int fail(run *r, int status, const char *fmt, ...) MDX_PRINTF_(3, 4);
@@ -692,7 +702,7 @@ static int write_split_mesh(run *r, const char *path, const mdc_split_mesh *sm)
     mp.cleanup = 0; /* keep every piece, in order, so that the labels line up */
     st = mdc_mesh_create(sm->positions, MDC_FLOAT64, sm->vertex_count, 0, sm->triangles, sm->triangle_count, &mp,
                          &cut, &d);
-    if (st == MDC_OK) st = mdc_mesh_write_file(cut, path, MDC_FORMAT_AUTO, sm->labels, NULL, &d);
+    if (st == MDC_OK) st = mdc_mesh_write_file(cut, path, MDC_FORMAT_AUTO, sm->labels, &r->write, &d);
     mdc_mesh_free(cut);
     return st == MDC_OK ? 0 : fail_diag(r, path, st, &d);
 }
@@ -714,7 +724,7 @@ static int write_mesh(run *r, const char *path)
     if (!labels) return fail(r, EXIT_BAD_INPUT, "%s: out of memory", path);
     /* the writers colour kept triangles; each takes its input face's label */
     for (size_t t = 0; t < nf; ++t) labels[t] = in_labels[map[t]];
-    st = mdc_mesh_write_file(m, path, MDC_FORMAT_AUTO, labels, NULL, &d);
+    st = mdc_mesh_write_file(m, path, MDC_FORMAT_AUTO, labels, &r->write, &d);
     free(labels);
     return st == MDC_OK ? 0 : fail_diag(r, path, st, &d);
 }
@@ -745,6 +755,26 @@ static void put_one_line(FILE *f, const char *s)
     for (; *s; ++s) fputc((unsigned char)*s < 0x20 ? '?' : *s, f);
 }
 
+static int file_sink(void *user, const void *data, size_t size)
+{
+    return fwrite(data, 1, size, (FILE *)user) == size ? 0 : 1;
+}
+
+/* --skeleton OUT.glb / OUT.gltf: the library's glTF skeleton writer. */
+static int write_skeleton_gltf(run *r, const char *path, mdc_format format)
+{
+    mdc_diag d;
+    mdc_status st;
+    FILE *f;
+    errno = 0;
+    f = fopen(path, "wb");
+    if (!f) return fail_write(r, path);
+    st = mdc_skeleton_write(r->decomp, format, &r->write, file_sink, f, &d);
+    if (fclose(f) != 0 && st == MDC_OK) return fail_write(r, path);
+    if (st != MDC_OK) remove(path);
+    return st == MDC_OK ? 0 : fail_diag(r, path, st, &d);
+}
+
 static int write_skeleton(run *r, const char *path)
 {
     const mdc_decomp *dc = r->decomp;
@@ -753,6 +783,8 @@ static int write_skeleton(run *r, const char *path)
     const uint32_t *ev = mdc_skeleton_edges(dc);
     const uint8_t *kind = mdc_skeleton_edge_kinds(dc), *tree = mdc_skeleton_tree_edges(dc);
     FILE *f;
+    mdc_format format = mdc_format_from_path(path);
+    if (format == MDC_FORMAT_GLB || format == MDC_FORMAT_GLTF) return write_skeleton_gltf(r, path, format);
     for (size_t e = 0; e < ne; ++e) {
         nskel += kind[e] == MDC_SKELETON_EDGE_SKELETAL;
         ntree += tree && tree[e];
@@ -1105,6 +1137,44 @@ static void print_summary(const run *r, double total)
     printf(", total %.3f\n", total);
 }
 
+/* ---- --html -------------------------------------------------------------- */
+
+/* The page shows what -o writes: the split mesh with --split-cut-triangles. */
+static int write_html(run *r, const char *path)
+{
+    const mdc_mesh *m = r->mesh;
+    mdc_mesh *cut = NULL;
+    uint32_t *labels = NULL;
+    const uint32_t *use;
+    mdc_split_mesh sm;
+    char err[512];
+    int bad;
+    sm.struct_size = sizeof sm;
+    if (mdc_decomp_get_split_mesh(r->decomp, &sm) == MDC_OK) {
+        mdc_mesh_params mp;
+        mdc_diag d;
+        mdc_status st;
+        MDC_MESH_PARAMS_INIT(&mp);
+        mp.cleanup = 0;
+        st = mdc_mesh_create(sm.positions, MDC_FLOAT64, sm.vertex_count, 0, sm.triangles, sm.triangle_count, &mp,
+                             &cut, &d);
+        if (st != MDC_OK) return fail_diag(r, path, st, &d);
+        m = cut;
+        use = sm.labels;
+    } else {
+        const uint32_t *in = mdc_decomp_face_labels(r->decomp), *map = mdc_mesh_face_map(m);
+        size_t nf = mdc_mesh_triangle_count(m);
+        labels = (uint32_t *)malloc((nf ? nf : 1) * sizeof *labels);
+        if (!labels) return fail(r, EXIT_BAD_INPUT, "%s: out of memory", path);
+        for (size_t t = 0; t < nf; ++t) labels[t] = in[map[t]];
+        use = labels;
+    }
+    bad = mdx_viewer_write_html(path, m, use, r->decomp, r->o->input, r->o->render.up_axis, err, sizeof err);
+    free(labels);
+    mdc_mesh_free(cut);
+    return bad ? fail_support(r, path, err) : 0;
+}
+
 /* ---- main ---------------------------------------------------------------- */
 
 /* Every requested output, JSON last so that it can time the others. */
@@ -1121,6 +1191,7 @@ static int write_outputs(run *r)
         {o->out_profile, write_profile},
         {o->out_plot, write_plot},
         {o->out_render, write_render},
+        {o->out_html, write_html},
     };
     double t0 = now_seconds();
     for (size_t i = 0; i < sizeof out / sizeof out[0]; ++i) {
@@ -1134,7 +1205,8 @@ static int write_outputs(run *r)
     }
     r->t_outputs = now_seconds() - t0;
     if (o->out_json) return write_json(r, o->out_json, now_seconds() - r->prog.start);
-    if (!o->out_mesh && !o->out_seg && !o->out_skeleton && !o->out_profile && !o->out_plot && !o->out_render)
+    if (!o->out_mesh && !o->out_seg && !o->out_skeleton && !o->out_profile && !o->out_plot && !o->out_render &&
+        !o->out_html)
         print_summary(r, now_seconds() - r->prog.start);
     return 0;
 }
@@ -1163,6 +1235,8 @@ int main(int argc, char **argv)
     if (!status) status = check_outputs(&o);
     if (status) return status;
     r.o = &o;
+    MDC_WRITE_PARAMS_INIT(&r.write);
+    r.write.up_axis = o.render.up_axis;
     r.prog.quiet = o.quiet;
     r.prog.tty = MDX_ISATTY(stderr);
     o.decomp.progress = on_progress;

@@ -25,7 +25,7 @@
 #define NONE_ID UINT32_MAX
 /* Samples per band buffer: bounds scratch memory (12 bytes a sample) for
  * any image size and supersampling factor. */
-#define BAND_SAMPLES ((size_t)1 << 22)
+#define BAND_SAMPLES ((size_t)1 << 20)
 #define MAX_VIEWS 16u
 #define MAX_SUPERSAMPLE 8u
 #define MAX_LINE_WIDTH 256.0
@@ -53,12 +53,6 @@ void mdc_render_label_color(uint32_t label, unsigned char rgb[3])
 
 /* ---- label recolouring ---------------------------------------------------- */
 
-static int cmp_u32(const void *a, const void *b)
-{
-    uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
-    return (x > y) - (x < y);
-}
-
 static int cmp_u64(const void *a, const void *b)
 {
     uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
@@ -84,22 +78,73 @@ int mdc__recolor_labels(const mdc__alloc *al, const uint32_t *tri, size_t nf,
 {
     uint32_t *uniq = NULL, *out = NULL, *color = NULL;
     uint64_t *slot_key = NULL, *pairs = NULL;
-    uint32_t *slot_lab = NULL, *stamp = NULL;
+    uint32_t *slot_lab = NULL, *stamp = NULL, *vlab = NULL;
+    unsigned char *vstate = NULL; /* per vertex: 0 no label yet, 1 one label, 2 more */
     size_t *adj_off = NULL, *uses = NULL;
-    size_t nu = 0, npairs = 0, cap = 0, mask, nslots, ne, maxdeg = 0, ncolors;
+    size_t nu = 0, npairs = 0, cap = 0, mask, nslots, ne, maxdeg = 0, ncolors, nvert = 0;
     int ok = 0;
 
     uniq = (uint32_t *)mdc__malloc_array(al, nf, sizeof *uniq);
     out = (uint32_t *)mdc__malloc_array(al, nf, sizeof *out);
     if (!uniq || !out) goto done;
-    for (size_t f = 0; f < nf; ++f) uniq[f] = labels[f];
-    qsort(uniq, nf, sizeof *uniq, cmp_u32);
-    for (size_t f = 0; f < nf; ++f)
-        if (uniq[f] != UINT32_MAX && (nu == 0 || uniq[nu - 1] != uniq[f])) uniq[nu++] = uniq[f];
+    /* the distinct labels, sorted: a radix sort (bytes from the lowest,
+     * `out` as its second buffer) costs a few passes where qsort cost
+     * log2(nf) compares a label */
+    {
+        uint32_t *src = uniq, *dst = out;
+        size_t n = 0;
+        /* a run of equal labels (faces of a part often come together)
+         * adds one entry: sorting then removing repeats is unchanged */
+        for (size_t f = 0; f < nf; ++f)
+            if (labels[f] != UINT32_MAX && (n == 0 || uniq[n - 1] != labels[f])) uniq[n++] = labels[f];
+        for (int shift = 0; shift < 32; shift += 8) {
+            size_t count[257] = {0};
+            uint32_t *tmp;
+            for (size_t i = 0; i < n; ++i) count[((src[i] >> shift) & 0xffu) + 1]++;
+            for (int b = 0; b < 256; ++b) count[b + 1] += count[b];
+            for (size_t i = 0; i < n; ++i) dst[count[(src[i] >> shift) & 0xffu]++] = src[i];
+            tmp = src;
+            src = dst;
+            dst = tmp;
+        }
+        /* four passes leave the sorted labels back in uniq */
+        for (size_t i = 0; i < n; ++i)
+            if (nu == 0 || uniq[nu - 1] != uniq[i]) uniq[nu++] = uniq[i];
+    }
+
+    /* Only an edge whose two ends each touch triangles of two labels can
+     * join two labels: the others are left out of the edge table, which
+     * on a mesh of few parts is then a small fraction of its edges. */
+    if (!mdc__mul_ok(nf, 3, &ne)) goto done;
+    for (size_t i = 0; i < ne; ++i)
+        if (tri[i] >= nvert) nvert = (size_t)tri[i] + 1;
+    vlab = (uint32_t *)mdc__malloc_array(al, nvert ? nvert : 1, sizeof *vlab);
+    vstate = (unsigned char *)mdc__calloc_array(al, nvert ? nvert : 1, 1);
+    if (!vlab || !vstate) goto done;
+    for (size_t f = 0; f < nf; ++f) {
+        uint32_t lab = labels[f];
+        if (lab == UINT32_MAX) continue;
+        for (int k = 0; k < 3; ++k) {
+            uint32_t v = tri[3 * f + (size_t)k];
+            if (vstate[v] == 0) {
+                vstate[v] = 1;
+                vlab[v] = lab;
+            } else if (vlab[v] != lab) {
+                vstate[v] = 2;
+            }
+        }
+    }
+    ne = 0;
+    for (size_t f = 0; f < nf; ++f) {
+        if (labels[f] == UINT32_MAX) continue;
+        for (int k = 0; k < 3; ++k) {
+            uint32_t a = tri[3 * f + (size_t)k], b = tri[3 * f + (size_t)(k + 1) % 3];
+            if (a != b && vstate[a] == 2 && vstate[b] == 2) ++ne;
+        }
+    }
 
     /* Edges to labels through an open-addressing table keyed by the sorted
      * vertex pair; an edge seen again with another label joins the two. */
-    if (!mdc__mul_ok(nf, 3, &ne)) goto done;
     nslots = 16;
     while (nslots < 2 * ne) {
         if (nslots > SIZE_MAX / 4) goto done;
@@ -117,7 +162,7 @@ int mdc__recolor_labels(const mdc__alloc *al, const uint32_t *tri, size_t nf,
             uint32_t a = tri[3 * f + (size_t)k], b = tri[3 * f + (size_t)(k + 1) % 3];
             uint64_t key;
             size_t h;
-            if (a == b) continue;
+            if (a == b || vstate[a] != 2 || vstate[b] != 2) continue;
             key = a < b ? ((uint64_t)a << 32 | b) : ((uint64_t)b << 32 | a);
             h = (size_t)mdc__hash64(key) & mask;
             while (slot_key[h] != UINT64_MAX && slot_key[h] != key) h = (h + 1) & mask;
@@ -179,8 +224,16 @@ int mdc__recolor_labels(const mdc__alloc *al, const uint32_t *tri, size_t nf,
         color[u] = (uint32_t)best;
         uses[best]++;
     }
-    for (size_t f = 0; f < nf; ++f)
-        out[f] = labels[f] == UINT32_MAX ? UINT32_MAX : color[find_u32(uniq, nu, labels[f])];
+    {
+        uint32_t last = UINT32_MAX, last_color = UINT32_MAX;
+        for (size_t f = 0; f < nf; ++f) {
+            if (labels[f] != UINT32_MAX && labels[f] != last) {
+                last = labels[f];
+                last_color = color[find_u32(uniq, nu, last)];
+            }
+            out[f] = labels[f] == UINT32_MAX ? UINT32_MAX : last_color;
+        }
+    }
     *out_labels = out;
     out = NULL;
     ok = 1;
@@ -194,6 +247,8 @@ done:
     mdc__free(al, slot_key);
     mdc__free(al, slot_lab);
     mdc__free(al, pairs);
+    mdc__free(al, vlab);
+    mdc__free(al, vstate);
     return ok;
 }
 
@@ -372,6 +427,15 @@ typedef struct ctx {
     int line_ok;               /* any finite line point */
     /* band buffers */
     int bx0, by0, bw, bh;      /* band rectangle in samples */
+    int cy0, cy1;              /* the band's own rows, without the halo */
+    uint32_t *order;           /* nf: triangles by first band */
+    uint32_t *active;          /* nf: triangles of the current band */
+    size_t *band_off;          /* bands + 1: each band's run of `order` */
+    size_t *band_next;         /* bands: filling cursors */
+    uint32_t *tri_key;         /* nf: colour key of each triangle (outlines), or NULL */
+    uint32_t *pkey;            /* per pixel of a band and a row above and below it: */
+    float *pzlo, *pzhi;        /* see pixel_stats() */
+    unsigned char *pdone;      /* per pixel of a band: already in the output */
     float *z;
     uint32_t *id;
     unsigned char *rgba;       /* 4 per sample */
@@ -545,29 +609,53 @@ static void project_point(const ctx *c, const view *v, const double *p, double *
 static int clamp_span(double lo, double hi, int a, int b, int *i0, int *i1)
 {
     double f0, f1;
+    int c0, c1;
     if (!(lo <= hi)) return 0;
-    f0 = ceil(lo - 0.5);
-    f1 = floor(hi - 0.5);
-    if (!(f0 < (double)b) || !(f1 >= (double)a)) return 0;
+    f0 = lo - 0.5;
+    f1 = hi - 0.5;
+    /* ceil(f0) < b and floor(f1) >= a, for integers a and b */
+    if (!(f0 <= (double)(b - 1)) || !(f1 >= (double)a)) return 0;
     if (f0 < (double)a) f0 = (double)a;
     if (f1 > (double)(b - 1)) f1 = (double)(b - 1);
-    if (f0 > f1) return 0;
-    *i0 = (int)f0;
-    *i1 = (int)f1;
+    /* ceil and floor by truncation, the values being in range now: the
+     * library calls cost more than the rest of a small triangle's setup */
+    c0 = (int)f0;
+    if ((double)c0 < f0) ++c0;
+    c1 = (int)f1;
+    if ((double)c1 > f1) --c1;
+    if (c0 > c1) return 0;
+    *i0 = c0;
+    *i1 = c1;
     return 1;
 }
 
 static double min3(double a, double b, double c) { return a < b ? (a < c ? a : c) : (b < c ? b : c); }
 static double max3(double a, double b, double c) { return a > b ? (a > c ? a : c) : (b > c ? b : c); }
 
+/* Narrows [*lo, *hi] (sample columns) to the columns where g * px + w0 >=
+ * -slack can hold, px being the column's centre minus ax (inv_g = 1 / g);
+ * the bounds are widened by a sample so that rounding cannot cut a sample
+ * the test per sample would keep. NaN and infinite bounds leave them as
+ * they are. */
+static void span_limit(double g, double inv_g, double w0, double ax, double *lo, double *hi)
+{
+    double t = (-1e-9 - w0) * inv_g + ax - 0.5;
+    if (g > 0.0) {
+        if (t - 1.0 > *lo) *lo = t - 1.0;
+    } else if (g < 0.0) {
+        if (t + 1.0 < *hi) *hi = t + 1.0;
+    }
+}
+
 /* Writes triangle `id` into the band's depth and id buffers where it is
- * nearer than what is there. */
+ * nearer than what is there; of two equal depths the lower id wins, so
+ * that the result does not depend on the order triangles come in. */
 static void raster_triangle(ctx *c, const double *a, const double *b, const double *d,
                             uint32_t id, int cull)
 {
     double area, inv, ax, ay, bx, by, dx, dy;
-    int x0, x1, y0, y1;
-    double e1x, e1y, e2x, e2y, za, zb, zd;
+    int x0, x1, y0, y1, xs, xe;
+    double e1x, e1y, e2x, e2y, za, dzb, dzd, px, wb, wd, i1, i2, i3;
     ax = a[0]; ay = a[1]; bx = b[0]; by = b[1]; dx = d[0]; dy = d[1];
     area = (bx - ax) * (dy - ay) - (by - ay) * (dx - ax);
     /* zero, NaN and infinite areas draw nothing */
@@ -579,8 +667,10 @@ static void raster_triangle(ctx *c, const double *a, const double *b, const doub
         return;
     if (!clamp_span(min3(ay, by, dy), max3(ay, by, dy), c->by0, c->by0 + c->bh, &y0, &y1))
         return;
-    za = a[2]; zb = b[2]; zd = d[2];
-    if (!isfinite(za) || !isfinite(zb) || !isfinite(zd)) return;
+    za = a[2];
+    if (!isfinite(za) || !isfinite(b[2]) || !isfinite(d[2])) return;
+    dzb = b[2] - za;
+    dzd = d[2] - za;
     inv = 1.0 / area;
     /* barycentric weights of corners b and d are affine in the sample
      * position; these are their derivatives */
@@ -588,19 +678,35 @@ static void raster_triangle(ctx *c, const double *a, const double *b, const doub
     e1y = -(dx - ax) * inv;
     e2x = -(by - ay) * inv;
     e2y = (bx - ax) * inv;
+    i1 = 1.0 / e1x;
+    i2 = 1.0 / e2x;
+    i3 = -1.0 / (e1x + e2x);
     for (int y = y0; y <= y1; ++y) {
-        double py = y + 0.5 - ay, px0 = x0 + 0.5 - ax;
-        double wb = e1x * px0 + e1y * py, wd = e2x * px0 + e2y * py;
+        double py = y + 0.5 - ay, wb0 = e1y * py, wd0 = e2y * py, lo = x0, hi = x1;
         float *zrow = c->z + (size_t)(y - c->by0) * (size_t)c->bw;
         uint32_t *irow = c->id + (size_t)(y - c->by0) * (size_t)c->bw;
-        for (int x = x0 - c->bx0; x <= x1 - c->bx0; ++x, wb += e1x, wd += e2x) {
+        /* the columns the three edge tests can pass, so that the loop
+         * below visits the triangle's span rather than its bounding box */
+        span_limit(e1x, i1, wb0, ax, &lo, &hi);
+        span_limit(e2x, i2, wd0, ax, &lo, &hi);
+        span_limit(-(e1x + e2x), i3, 1.0 - wb0 - wd0, ax, &lo, &hi);
+        /* lo and hi lie in [x0, x1] now: round them inwards */
+        if (!(lo <= hi)) continue;
+        xs = (int)lo;
+        if ((double)xs < lo) ++xs;
+        xe = (int)hi;
+        if (xs > xe) continue;
+        px = xs + 0.5 - ax;
+        wb = e1x * px + wb0;
+        wd = e2x * px + wd0;
+        for (int i = xs - c->bx0, iend = xe - c->bx0; i <= iend; ++i, wb += e1x, wd += e2x) {
             /* a small negative slack closes hairline cracks between
              * neighbours without visibly growing triangles */
             if (wb >= -1e-9 && wd >= -1e-9 && wb + wd <= 1.0 + 1e-9) {
-                float z = (float)(za + wb * (zb - za) + wd * (zd - za));
-                if (z < zrow[x]) {
-                    zrow[x] = z;
-                    irow[x] = id;
+                float z = (float)(za + wb * dzb + wd * dzd);
+                if (z < zrow[i] || (z == zrow[i] && id < irow[i] && z < FLT_MAX)) {
+                    zrow[i] = z;
+                    irow[i] = id;
                 }
             }
         }
@@ -675,15 +781,19 @@ typedef struct tri_shade {
     double nw[3];               /* unit face normal in the world, toward the eye */
     double base[3];             /* face colour in linear light */
     unsigned char flat[3];      /* the sample colour with the face normal */
+    /* orthographic smooth shading: the barycentric weights of corners 1
+     * and 2 as planes in screen space (w = x * [0] + y * [1] + [2]), and
+     * the normal at corner 0, its differences to corners 1 and 2 (turned
+     * toward the eye) and the face normal, in view coordinates */
+    int planes;
+    double wb_plane[3], wd_plane[3];
+    double n0v[3], dn1v[3], dn2v[3], nwv[3];
 } tri_shade;
 
-static void light_rgb(const ctx *c, const view *v, const tri_shade *ts, const double *nw,
-                      unsigned char *out)
+/* Colour under the lights of a unit normal in view coordinates. */
+static void light_view(const ctx *c, const tri_shade *ts, const double *n, unsigned char *out)
 {
-    double n[3], nd, diff, spec, amb = 0.16, kd = 0.84;
-    n[0] = dot3(v->right, nw);
-    n[1] = dot3(v->up, nw);
-    n[2] = dot3(v->back, nw);
+    double nd, diff, spec, amb = 0.16, kd = 0.84;
     nd = dot3(n, c->light);
     diff = 0.7 * (nd > 0.0 ? nd : 0.0) + 0.3 * (n[2] > 0.0 ? n[2] : 0.0);
     nd = dot3(n, c->half);
@@ -695,6 +805,21 @@ static void light_rgb(const ctx *c, const view *v, const tri_shade *ts, const do
     spec *= spec; /* ^32 */
     spec *= 0.10;
     for (int k = 0; k < 3; ++k) out[k] = lin_to_srgb8(c, ts->base[k] * (amb + kd * diff) + spec);
+}
+
+static void to_view(const view *v, const double *w, double *n)
+{
+    n[0] = dot3(v->right, w);
+    n[1] = dot3(v->up, w);
+    n[2] = dot3(v->back, w);
+}
+
+static void light_rgb(const ctx *c, const view *v, const tri_shade *ts, const double *nw,
+                      unsigned char *out)
+{
+    double n[3];
+    to_view(v, nw, n);
+    light_view(c, ts, n, out);
 }
 
 static void prepare_triangle(const ctx *c, const view *v, uint32_t t, tri_shade *ts)
@@ -723,18 +848,54 @@ static void prepare_triangle(const ctx *c, const view *v, uint32_t t, tri_shade 
         ts->nw[2] = -ts->nw[2];
     }
     if (c->p->shading == MDC_SHADING_FLAT || !c->vnormal) light_rgb(c, v, ts, ts->nw, ts->flat);
+    ts->planes = c->p->shading == MDC_SHADING_SMOOTH && c->vnormal && !v->persp;
+    if (ts->planes) {
+        const double *s0 = ts->s0, *s1 = ts->s1, *s2 = ts->s2;
+        const double *m0 = c->vnormal + 3 * (size_t)ts->f[0], *m1 = c->vnormal + 3 * (size_t)ts->f[1],
+                     *m2 = c->vnormal + 3 * (size_t)ts->f[2];
+        double sign = ts->area > 0.0 ? -1.0 : 1.0, d1[3], d2[3], a0[3];
+        ts->wb_plane[0] = (s2[1] - s0[1]) / ts->area;
+        ts->wb_plane[1] = -(s2[0] - s0[0]) / ts->area;
+        ts->wb_plane[2] = -(s0[0] * ts->wb_plane[0] + s0[1] * ts->wb_plane[1]);
+        ts->wd_plane[0] = -(s1[1] - s0[1]) / ts->area;
+        ts->wd_plane[1] = (s1[0] - s0[0]) / ts->area;
+        ts->wd_plane[2] = -(s0[0] * ts->wd_plane[0] + s0[1] * ts->wd_plane[1]);
+        for (int k = 0; k < 3; ++k) {
+            a0[k] = sign * m0[k];
+            d1[k] = sign * (m1[k] - m0[k]);
+            d2[k] = sign * (m2[k] - m0[k]);
+        }
+        to_view(v, a0, ts->n0v);
+        to_view(v, d1, ts->dn1v);
+        to_view(v, d2, ts->dn2v);
+        to_view(v, ts->nw, ts->nwv);
+    }
 }
 
-/* Colour of one covered sample. */
-static void shade_sample(const ctx *c, const view *v, const tri_shade *ts, int x, int y,
-                         unsigned char *out)
+/* Colour of triangle ts at the sample position (sx, sy). */
+static void shade_at(const ctx *c, const view *v, const tri_shade *ts, double sx, double sy,
+                     unsigned char *out)
 {
-    const mdc_render_params *p = c->p;
     const double *s0 = ts->s0, *s1 = ts->s1, *s2 = ts->s2;
-    double sx = x + 0.5, sy = y + 0.5;
-
-    if (p->shading != MDC_SHADING_SMOOTH || !c->vnormal) {
+    if (c->p->shading != MDC_SHADING_SMOOTH || !c->vnormal) {
         memcpy(out, ts->flat, 3);
+    } else if (ts->planes) {
+        /* the weights are affine in screen space: the normal is the
+         * corners' blend, whose scale the normalization drops */
+        double wb = ts->wb_plane[0] * sx + ts->wb_plane[1] * sy + ts->wb_plane[2];
+        double wd = ts->wd_plane[0] * sx + ts->wd_plane[1] * sy + ts->wd_plane[2], n[3], l;
+        for (int k = 0; k < 3; ++k) n[k] = ts->n0v[k] + wb * ts->dn1v[k] + wd * ts->dn2v[k];
+        l = sqrt(dot3(n, n));
+        if (l > 0.0 && isfinite(l)) {
+            double inv = 1.0 / l;
+            n[0] *= inv;
+            n[1] *= inv;
+            n[2] *= inv;
+        }
+        if (l > 0.0 && isfinite(l) && dot3(n, ts->nwv) > 0.2)
+            light_view(c, ts, n, out);
+        else
+            light_view(c, ts, ts->nwv, out);
     } else {
         const uint32_t *f = ts->f;
         double area = ts->area;
@@ -765,17 +926,20 @@ static void shade_sample(const ctx *c, const view *v, const tri_shade *ts, int x
             light_rgb(c, v, ts, ts->nw, out);
     }
     out[3] = 255;
+}
 
-    if (p->wireframe && p->wire_rgba[3]) {
-        double hw = 0.5 * p->wire_width * c->k, dmin, a;
-        dmin = edge_distance(s0, s1, sx, sy);
-        a = edge_distance(s1, s2, sx, sy);
-        if (a < dmin) dmin = a;
-        a = edge_distance(s2, s0, sx, sy);
-        if (a < dmin) dmin = a;
-        a = hw + 0.5 - dmin;
-        if (a > 0.0) blend(out, p->wire_rgba, (a > 1.0 ? 1.0 : a) * p->wire_rgba[3] / 255.0);
-    }
+/* The wireframe over one sample of triangle ts. */
+static void wire_sample(const ctx *c, const tri_shade *ts, int x, int y, unsigned char *out)
+{
+    const mdc_render_params *p = c->p;
+    double sx = x + 0.5, sy = y + 0.5, hw = 0.5 * p->wire_width * c->k, dmin, a;
+    dmin = edge_distance(ts->s0, ts->s1, sx, sy);
+    a = edge_distance(ts->s1, ts->s2, sx, sy);
+    if (a < dmin) dmin = a;
+    a = edge_distance(ts->s2, ts->s0, sx, sy);
+    if (a < dmin) dmin = a;
+    a = hw + 0.5 - dmin;
+    if (a > 0.0) blend(out, p->wire_rgba, (a > 1.0 ? 1.0 : a) * p->wire_rgba[3] / 255.0);
 }
 
 static uint32_t color_key(const ctx *c, uint32_t t)
@@ -784,19 +948,21 @@ static uint32_t color_key(const ctx *c, uint32_t t)
     return (uint32_t)rgb[0] << 16 | (uint32_t)rgb[1] << 8 | rgb[2];
 }
 
-/* Whether the sample at buffer index i lies on an outline: next to the
- * background, in front of a depth jump, or (with face colours) next to
- * another colour. */
+#define NO_KEY UINT32_MAX      /* a pixel with a background sample */
+#define MIXED_KEY 0xfffffffeu  /* a pixel whose samples have different colours */
+
+/* Whether a covered sample lies on an outline: next to the background or
+ * in front of a depth jump within rs samples along its row or column, or
+ * (with face colours) within rb samples of another colour, inside the
+ * band. */
 static int on_outline(const ctx *c, const view *v, int bx, int by, int rs, int rb,
                       double jump)
 {
     static const int dir[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
     size_t i = (size_t)by * (size_t)c->bw + (size_t)bx;
-    uint32_t t = c->id[i], key = 0;
-    int colored = c->p->face_rgb || c->face_color;
+    uint32_t t = c->id[i], key = c->tri_key ? c->tri_key[t] : 0;
     int rmax = rs > rb ? rs : rb;
     double dist = key_dist(v, c->z[i]);
-    if (colored) key = color_key(c, t);
     for (int r = 1; r <= rmax; ++r)
         for (int d = 0; d < 4; ++d) {
             int nx = bx + dir[d][0] * r, ny = by + dir[d][1] * r;
@@ -809,39 +975,204 @@ static int on_outline(const ctx *c, const view *v, int bx, int by, int rs, int r
                 if (u == NONE_ID) return 1;
                 if (key_dist(v, c->z[j]) - dist > jump) return 1;
             }
-            if (r <= rb && colored && u != NONE_ID && u != t && color_key(c, u) != key)
-                return 1;
+            if (r <= rb && c->tri_key && u != NONE_ID && u != t && c->tri_key[u] != key) return 1;
         }
     return 0;
 }
 
-static void shade_band(ctx *c, const view *v)
+/* Per pixel of the band's rows [sy0 - k, sy1 + k) that lie in the band:
+ * the colour key its samples share (NO_KEY with a background sample,
+ * MIXED_KEY when they differ; 0 for all without face colours) and the
+ * least and largest depth keys of its samples. Row r of the arrays is the
+ * pixel row starting at sample row sy0 + (r - 1) k. */
+static void pixel_stats(ctx *c, int sy0, int sy1)
+{
+    int k = c->k, pw = c->bw / k, nrows = (sy1 - sy0) / k + 2;
+    for (int r = 0; r < nrows; ++r) {
+        int sy = sy0 + (r - 1) * k;
+        uint32_t *key = c->pkey + (size_t)r * (size_t)pw;
+        float *zlo = c->pzlo + (size_t)r * (size_t)pw, *zhi = c->pzhi + (size_t)r * (size_t)pw;
+        if (sy < c->by0 || sy + k > c->by0 + c->bh) {
+            for (int px = 0; px < pw; ++px) key[px] = NO_KEY;
+            continue;
+        }
+        for (int px = 0; px < pw; ++px) {
+            const uint32_t *ids = c->id + (size_t)(sy - c->by0) * (size_t)c->bw + (size_t)px * (size_t)k;
+            const float *zs = c->z + (ids - c->id);
+            uint32_t kk0 = 0;
+            float lo = FLT_MAX, hi = -FLT_MAX;
+            int bg = 0, mixed = 0;
+            for (int j = 0; j < k; ++j)
+                for (int i = 0; i < k; ++i) {
+                    size_t o = (size_t)j * (size_t)c->bw + (size_t)i;
+                    uint32_t t = ids[o], kt;
+                    float z = zs[o];
+                    if (t == NONE_ID) {
+                        bg = 1;
+                        continue;
+                    }
+                    kt = c->tri_key ? c->tri_key[t] : 0;
+                    if (i == 0 && j == 0) kk0 = kt;
+                    mixed |= kt != kk0;
+                    lo = z < lo ? z : lo;
+                    hi = z > hi ? z : hi;
+                }
+            key[px] = bg ? NO_KEY : mixed ? MIXED_KEY : kk0;
+            zlo[px] = lo;
+            zhi[px] = hi;
+        }
+    }
+}
+
+/* Whether no sample of pixel (px, row r of the stats) can lie on an
+ * outline: it and the pixels around it have one colour and no background,
+ * and no depth in them exceeds its least by more than the jump. The
+ * samples an outline test reaches (rs, rb <= k) lie in those pixels. At
+ * the edges of the viewport the answer is no, and the samples are tested
+ * one by one. */
+static int pixel_interior(const ctx *c, const view *v, int px, int r, double jump)
+{
+    int pw = c->bw / c->k;
+    uint32_t key = c->pkey[(size_t)r * (size_t)pw + (size_t)px];
+    float hi = -FLT_MAX;
+    if (key == NO_KEY || key == MIXED_KEY) return 0;
+    for (int dr = -1; dr <= 1; ++dr) {
+        const uint32_t *kr = c->pkey + (size_t)(r + dr) * (size_t)pw;
+        const float *zr = c->pzhi + (size_t)(r + dr) * (size_t)pw;
+        if (px == 0 || px + 1 >= pw) return 0;
+        for (int dx = -1; dx <= 1; ++dx) {
+            if (kr[px + dx] != key) return 0;
+            hi = zr[px + dx] > hi ? zr[px + dx] : hi;
+        }
+    }
+    return !(key_dist(v, hi) - key_dist(v, c->pzlo[(size_t)r * (size_t)pw + (size_t)px]) > jump);
+}
+
+/* A small cache of prepared triangles: the pixels of a row meet the same
+ * few triangles again and again. What a slot holds does not depend on
+ * what it held before, so the picture does not depend on the cache. */
+#define TS_CACHE 8u
+
+static const tri_shade *cached_triangle(const ctx *c, const view *v, tri_shade *cache,
+                                        uint32_t t)
+{
+    tri_shade *ts = cache + (t & (TS_CACHE - 1u));
+    if (ts->t != t) prepare_triangle(c, v, t, ts);
+    return ts;
+}
+
+/* Shades the band's rows [sy0, sy1) (samples, multiples of k from the
+ * viewport's top): each triangle is shaded once per output pixel, at the
+ * centroid of the samples it covers there, and that colour goes to those
+ * samples; outlines and the wireframe are then applied per sample. With
+ * supersample 1 this is shading per sample. A pixel all of one triangle
+ * and away from any outline (most of them) is written to the output at
+ * once, unless lines or the wireframe are to be drawn over its samples;
+ * downsample() then leaves it alone. */
+static void shade_band(ctx *c, const view *v, int sy0, int sy1, unsigned char *pixels,
+                       size_t stride)
 {
     const mdc_render_params *p = c->p;
-    int rs = 0, rb = 0;
+    int k = c->k, rs = 0, rb = 0, pw = c->bw / c->k;
+    int outlines = p->outlines && p->outline_rgba[3];
+    int wire = p->wireframe && p->wire_rgba[3];
+    int direct = !wire && !p->line_segment_count;
     double jump = 0.04 * (v->dist_hi - v->dist_lo);
-    if (p->outlines) {
-        rs = (int)(0.9 * c->k + 0.5);
-        rb = (int)(0.35 * c->k + 0.5);
+    double oalpha = p->outline_rgba[3] / 255.0;
+    tri_shade cache[TS_CACHE];
+    size_t bw = (size_t)c->bw;
+    if (outlines) {
+        rs = (int)(0.9 * k + 0.5);
+        rb = (int)(0.35 * k + 0.5);
         if (rs < 1) rs = 1;
         if (rb < 1) rb = 1;
+        pixel_stats(c, sy0, sy1);
     }
-    tri_shade ts;
-    ts.t = NONE_ID;
-    for (int by = 0; by < c->bh; ++by)
-        for (int bx = 0; bx < c->bw; ++bx) {
-            size_t i = (size_t)by * (size_t)c->bw + (size_t)bx;
-            unsigned char *o = c->rgba + 4 * i;
-            uint32_t t = c->id[i];
-            if (t == NONE_ID) {
-                memcpy(o, p->background, 4);
+    for (unsigned i = 0; i < TS_CACHE; ++i) cache[i].t = NONE_ID;
+    for (int sy = sy0; sy < sy1; sy += k) {
+        int by = sy - c->by0, prow = (sy - sy0) / k;
+        unsigned char *done = c->pdone + (size_t)prow * (size_t)pw;
+        unsigned char *out = pixels + (size_t)(sy / k) * stride + 4 * (size_t)(c->bx0 / k);
+        for (int bx = 0; bx < c->bw; bx += k) {
+            /* the distinct triangles of this pixel's samples */
+            uint32_t gid[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
+            double gx[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE], gy[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
+            unsigned gn[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
+            unsigned char gc[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE][4];
+            unsigned char sg[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
+            const uint32_t *ids = c->id + (size_t)by * bw + (size_t)bx;
+            uint32_t t0 = ids[0];
+            int ng = 0, uniform = 1, interior;
+            for (int j = 0; j < k && uniform; ++j)
+                for (int i = 0; i < k; ++i)
+                    if (ids[(size_t)j * bw + (size_t)i] != t0) {
+                        uniform = 0;
+                        break;
+                    }
+            done[bx / k] = 0;
+            if (uniform && t0 == NONE_ID && direct) {
+                /* the output already holds the background */
+                done[bx / k] = 1;
                 continue;
             }
-            if (t != ts.t) prepare_triangle(c, v, t, &ts);
-            shade_sample(c, v, &ts, c->bx0 + bx, c->by0 + by, o);
-            if (p->outlines && p->outline_rgba[3] && on_outline(c, v, bx, by, rs, rb, jump))
-                blend(o, p->outline_rgba, p->outline_rgba[3] / 255.0);
+            interior = !outlines || pixel_interior(c, v, bx / k, prow + 1, jump);
+            if (uniform && t0 != NONE_ID && interior && direct) {
+                shade_at(c, v, cached_triangle(c, v, cache, t0), c->bx0 + bx + 0.5 * k, sy + 0.5 * k,
+                         out + 4 * (size_t)(bx / k));
+                done[bx / k] = 1;
+                continue;
+            }
+            if (uniform) {
+                /* one group whose centroid is the pixel's centre */
+                if (t0 != NONE_ID) {
+                    gid[0] = t0;
+                    gx[0] = gy[0] = 0.5 * (k - 1);
+                    gn[0] = 1;
+                    ng = 1;
+                }
+                memset(sg, 0, sizeof sg);
+            } else {
+                for (int j = 0; j < k; ++j)
+                    for (int i = 0; i < k; ++i) {
+                        uint32_t t = ids[(size_t)j * bw + (size_t)i];
+                        int g = 0;
+                        if (t == NONE_ID) continue;
+                        while (g < ng && gid[g] != t) ++g;
+                        if (g == ng) {
+                            gid[g] = t;
+                            gx[g] = gy[g] = 0.0;
+                            gn[g] = 0;
+                            ++ng;
+                        }
+                        gx[g] += i;
+                        gy[g] += j;
+                        gn[g]++;
+                        sg[j * k + i] = (unsigned char)g;
+                    }
+            }
+            for (int g = 0; g < ng; ++g) {
+                const tri_shade *ts = cached_triangle(c, v, cache, gid[g]);
+                double cx = c->bx0 + bx + 0.5 + gx[g] / gn[g];
+                double cy = sy + 0.5 + gy[g] / gn[g];
+                shade_at(c, v, ts, cx, cy, gc[g]);
+            }
+            for (int j = 0; j < k; ++j)
+                for (int i = 0; i < k; ++i) {
+                    size_t si = (size_t)(by + j) * bw + (size_t)(bx + i);
+                    unsigned char *o = c->rgba + 4 * si;
+                    if (c->id[si] == NONE_ID) {
+                        memcpy(o, p->background, 4);
+                        continue;
+                    }
+                    memcpy(o, gc[sg[j * k + i]], 4);
+                    if (wire)
+                        wire_sample(c, cached_triangle(c, v, cache, c->id[si]), c->bx0 + bx + i,
+                                    sy + j, o);
+                    if (outlines && !interior && on_outline(c, v, bx + i, by + j, rs, rb, jump))
+                        blend(o, p->outline_rgba, oalpha);
+                }
         }
+    }
 }
 
 /* ---- overlay lines ---------------------------------------------------------- */
@@ -860,8 +1191,9 @@ static void draw_segment(ctx *c, const view *v, const double *a, const double *b
         nx = -dy / len;
         ny = dx / len;
     }
+    /* the band's own rows only: the halo's are not shaded or output */
     if (!clamp_span((a[1] < b[1] ? a[1] : b[1]) - reach, (a[1] > b[1] ? a[1] : b[1]) + reach,
-                    c->by0, c->by0 + c->bh, &y0, &y1))
+                    c->cy0, c->cy1, &y0, &y1))
         return;
     for (int y = y0; y <= y1; ++y) {
         double yc = y + 0.5, lo, hi;
@@ -944,9 +1276,24 @@ static void downsample(const ctx *c, int sy0, int sy1, unsigned char *pixels, si
     int k = c->k, kk = k * k;
     for (int sy = sy0; sy < sy1; sy += k) {
         unsigned char *row = pixels + (size_t)(sy / k) * stride;
+        const unsigned char *done = c->pdone + (size_t)((sy - sy0) / k) * (size_t)(c->bw / k);
         for (int sx = c->bx0; sx < c->bx0 + c->bw; sx += k) {
             unsigned sum[4] = {0, 0, 0, 0};
             unsigned char *o = row + 4 * (size_t)(sx / k);
+            const unsigned char *s0 =
+                c->rgba + 4 * ((size_t)(sy - c->by0) * (size_t)c->bw + (size_t)(sx - c->bx0));
+            int same = 1;
+            if (done[(sx - c->bx0) / k]) continue;
+            /* k * k equal samples average to themselves: copy them (a
+             * transparent one keeps the background's colour, as below) */
+            for (int j = 0; j < k && same; ++j)
+                same = memcmp(s0, s0 + 4 * (size_t)j * (size_t)c->bw, 4) == 0 &&
+                       (k == 1 || memcmp(s0 + 4 * (size_t)j * (size_t)c->bw, s0 + 4 * (size_t)j * (size_t)c->bw + 4,
+                                         4 * (size_t)(k - 1)) == 0);
+            if (same && s0[3] != 0) {
+                memcpy(o, s0, 4);
+                continue;
+            }
             for (int j = 0; j < k; ++j) {
                 const unsigned char *s =
                     c->rgba + 4 * ((size_t)(sy + j - c->by0) * (size_t)c->bw + (size_t)(sx - c->bx0));
@@ -978,6 +1325,35 @@ static void ctx_free(ctx *c)
     mdc__free(&c->al, c->z);
     mdc__free(&c->al, c->id);
     mdc__free(&c->al, c->rgba);
+    mdc__free(&c->al, c->order);
+    mdc__free(&c->al, c->active);
+    mdc__free(&c->al, c->band_off);
+    mdc__free(&c->al, c->band_next);
+    mdc__free(&c->al, c->tri_key);
+    mdc__free(&c->al, c->pkey);
+    mdc__free(&c->al, c->pzlo);
+    mdc__free(&c->al, c->pzhi);
+    mdc__free(&c->al, c->pdone);
+}
+
+/* The bands [*b0, *b1] (of `rows` sample rows each, from the viewport's
+ * top, widened by the halo) that triangle f can touch in view v; 0 when it
+ * cannot touch the viewport at all. */
+static int tri_bands(const ctx *c, const view *v, size_t f, int rows, int halo, int nbands,
+                     int *b0, int *b1)
+{
+    const uint32_t *t = c->tri + 3 * f;
+    const double *a = c->scr + 3 * (size_t)t[0], *b = c->scr + 3 * (size_t)t[1],
+                 *d = c->scr + 3 * (size_t)t[2];
+    int y0, y1;
+    /* off the viewport's columns: a cheap test, the raster clamps */
+    if (!(max3(a[0], b[0], d[0]) >= v->vx0 && min3(a[0], b[0], d[0]) < v->vx1) ||
+        !clamp_span(min3(a[1], b[1], d[1]), max3(a[1], b[1], d[1]), v->vy0, v->vy1, &y0, &y1))
+        return 0;
+    *b0 = y0 - halo - v->vy0 < 0 ? 0 : (y0 - halo - v->vy0) / rows;
+    *b1 = (y1 + halo - v->vy0) / rows;
+    if (*b1 >= nbands) *b1 = nbands - 1;
+    return 1;
 }
 
 static void bbox_add(double *lo, double *hi, const double *q)
@@ -993,8 +1369,8 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
     const mdc_render_params *p = c->p;
     double lo[3] = {DBL_MAX, DBL_MAX, DBL_MAX}, hi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
     double half = 0.0, ext[3];
-    size_t n3, max_band_w = 0, band_cap;
-    int any = 0, halo;
+    size_t n3, max_band_w = 0, band_cap, max_bands;
+    int any = 0, halo, band_rows;
 
     c->k = (int)p->supersample;
     c->sw = p->width * p->supersample;
@@ -1049,10 +1425,9 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
         for (size_t f = 0; f < c->nf; ++f) {
             const uint32_t *t = c->tri + 3 * f;
             double n[3];
+            /* vok: the corner is finite (a triangle with three finite
+             * corners uses it), though this triangle may have another */
             if (!c->vok[t[0]] || !c->vok[t[1]] || !c->vok[t[2]]) continue;
-            if (!is_finite3(c->pos + 3 * (size_t)t[0]) || !is_finite3(c->pos + 3 * (size_t)t[1]) ||
-                !is_finite3(c->pos + 3 * (size_t)t[2]))
-                continue;
             cross_of(c, (uint32_t)f, n);
             for (int i = 0; i < 3; ++i)
                 for (int k = 0; k < 3; ++k) c->vnormal[3 * (size_t)t[i] + (size_t)k] += n[k];
@@ -1115,10 +1490,31 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
         if (rows_out > p->height) rows_out = p->height;
         rows = rows_out * (size_t)c->k + 2 * (size_t)halo;
         if (!mdc__mul_ok(rows, max_band_w, &band_cap)) goto oom;
+        band_rows = (int)(rows_out * (size_t)c->k);
+        max_bands = (size_t)(c->sh / (uint32_t)band_rows) + 2;
         c->z = (float *)mdc__malloc_array(&c->al, band_cap, sizeof(float));
         c->id = (uint32_t *)mdc__malloc_array(&c->al, band_cap, sizeof(uint32_t));
         c->rgba = (unsigned char *)mdc__malloc_array(&c->al, band_cap, 4);
-        if (!c->z || !c->id || !c->rgba) goto oom;
+        c->order = (uint32_t *)mdc__malloc_array(&c->al, c->nf ? c->nf : 1, sizeof(uint32_t));
+        c->active = (uint32_t *)mdc__malloc_array(&c->al, c->nf ? c->nf : 1, sizeof(uint32_t));
+        c->band_off = (size_t *)mdc__malloc_array(&c->al, max_bands + 1, sizeof(size_t));
+        c->band_next = (size_t *)mdc__malloc_array(&c->al, max_bands, sizeof(size_t));
+        {
+            /* pixels of a band, with a pixel row above and one below */
+            size_t pw = max_band_w / (size_t)c->k, pixel_cap = (rows_out + 2) * pw;
+            c->pkey = (uint32_t *)mdc__malloc_array(&c->al, pixel_cap, sizeof(uint32_t));
+            c->pzlo = (float *)mdc__malloc_array(&c->al, pixel_cap, sizeof(float));
+            c->pzhi = (float *)mdc__malloc_array(&c->al, pixel_cap, sizeof(float));
+            c->pdone = (unsigned char *)mdc__malloc_array(&c->al, pixel_cap, 1);
+        }
+        if (p->outlines && (p->face_rgb || c->face_color) && c->nf) {
+            c->tri_key = (uint32_t *)mdc__malloc_array(&c->al, c->nf, sizeof(uint32_t));
+            if (!c->tri_key) goto oom;
+            for (size_t f = 0; f < c->nf; ++f) c->tri_key[f] = color_key(c, (uint32_t)f);
+        }
+        if (!c->z || !c->id || !c->rgba || !c->order || !c->active || !c->band_off ||
+            !c->band_next || !c->pkey || !c->pzlo || !c->pzhi || !c->pdone)
+            goto oom;
 
         for (uint32_t y = 0; y < p->height; ++y) {
             unsigned char *row = pixels + (size_t)y * stride;
@@ -1126,30 +1522,61 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
         }
         for (uint32_t vi = 0; vi < p->views; ++vi) {
             view v;
+            int nbands, b0, b1;
+            size_t na = 0;
             memset(&v, 0, sizeof v);
             for (size_t i = 0; i < c->nv; ++i)
                 if (!c->vok[i]) c->scr[3 * i] = c->scr[3 * i + 1] = c->scr[3 * i + 2] = NAN;
             setup_view(c, &v, vi, ext);
-            for (int y0 = v.vy0; y0 < v.vy1; y0 += (int)(rows_out * (size_t)c->k)) {
-                int y1 = y0 + (int)(rows_out * (size_t)c->k);
-                size_t nb;
+            if (v.vx1 <= v.vx0 || v.vy1 <= v.vy0) continue;
+            /* Each triangle is listed under the first band it can touch
+             * (a counting sort, so triangles keep their order), and joins
+             * the active list there until its last band: a band visits the
+             * triangles that reach it, not all of them. */
+            nbands = (v.vy1 - v.vy0 + band_rows - 1) / band_rows;
+            memset(c->band_off, 0, ((size_t)nbands + 1) * sizeof *c->band_off);
+            /* `active` holds each triangle's first band until the lists
+             * are built (bands number at most the height, below 2^16) */
+            for (size_t f = 0; f < c->nf; ++f) {
+                c->active[f] = UINT32_MAX;
+                if (tri_bands(c, &v, f, band_rows, halo, nbands, &b0, &b1)) {
+                    c->active[f] = (uint32_t)b0;
+                    c->band_off[b0 + 1]++;
+                }
+            }
+            for (int b = 0; b < nbands; ++b) {
+                c->band_off[b + 1] += c->band_off[b];
+                c->band_next[b] = c->band_off[b];
+            }
+            for (size_t f = 0; f < c->nf; ++f)
+                if (c->active[f] != UINT32_MAX) c->order[c->band_next[c->active[f]]++] = (uint32_t)f;
+            for (int b = 0; b < nbands; ++b) {
+                int y0 = v.vy0 + b * band_rows, y1 = y0 + band_rows;
+                size_t nb, keep = 0;
                 if (y1 > v.vy1) y1 = v.vy1;
                 c->bx0 = v.vx0;
                 c->bw = v.vx1 - v.vx0;
                 c->by0 = y0 - halo < v.vy0 ? v.vy0 : y0 - halo;
                 c->bh = (y1 + halo > v.vy1 ? v.vy1 : y1 + halo) - c->by0;
-                if (c->bw <= 0 || c->bh <= 0) continue;
+                c->cy0 = y0;
+                c->cy1 = y1;
                 nb = (size_t)c->bw * (size_t)c->bh;
                 for (size_t i = 0; i < nb; ++i) {
                     c->z[i] = FLT_MAX;
                     c->id[i] = NONE_ID;
                 }
-                for (size_t f = 0; f < c->nf; ++f) {
-                    const uint32_t *t = c->tri + 3 * f;
+                for (size_t i = c->band_off[b]; i < c->band_off[b + 1]; ++i)
+                    c->active[na++] = c->order[i];
+                for (size_t i = 0; i < na; ++i) {
+                    uint32_t f = c->active[i];
+                    const uint32_t *t = c->tri + 3 * (size_t)f;
                     raster_triangle(c, c->scr + 3 * (size_t)t[0], c->scr + 3 * (size_t)t[1],
-                                    c->scr + 3 * (size_t)t[2], (uint32_t)f, p->cull_backfaces);
+                                    c->scr + 3 * (size_t)t[2], f, p->cull_backfaces);
+                    if (tri_bands(c, &v, f, band_rows, halo, nbands, &b0, &b1) && b1 > b)
+                        c->active[keep++] = f;
                 }
-                shade_band(c, &v);
+                na = keep;
+                shade_band(c, &v, y0, y1, pixels, stride);
                 if (p->line_segment_count) draw_lines(c, &v);
                 downsample(c, y0, y1, pixels, stride);
             }

@@ -64,6 +64,23 @@ endif()
 
 # ---- files in and out ----
 mdc_add_test(io)
+# glTF (issue 20): the round trip through the test's own small reader, and
+# the Khronos validator on every file written (tests/gltf/validate.mjs;
+# exit 77, a skip, without node or the npm package). The dragon, from the
+# shared data, only in Release builds: it costs a decomposition.
+mdc_add_test(gltf)
+find_program(MDC_NODE node)
+if(MDC_NODE)
+  set(_mdc_dragon "")
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    set(_mdc_dragon "${MDC_SHARED_DIR}/data/meshes/dragon_vrip.obj.gz")
+  endif()
+  add_test(NAME gltf_validator COMMAND ${MDC_NODE} ${PROJECT_SOURCE_DIR}/tests/gltf/validate.mjs
+    --emit $<TARGET_FILE:test_gltf> ${CMAKE_CURRENT_BINARY_DIR}/gltf_files ${_mdc_dragon})
+else()
+  add_test(NAME gltf_validator COMMAND test_gltf --no-node)
+endif()
+set_tests_properties(gltf_validator PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 # Hostile inputs (issue 7): meshinfo --json on every file of our manifest
 # and of the shared one, each checked against its expected outcome. Once
 # the decomposer's command-line program exists (target meshdecomp_cli), it
@@ -100,6 +117,9 @@ mdc_add_test(decompose TIMEOUT 900)
 mdc_add_test(metrics)
 add_subdirectory(quality)
 
+# ---- collision (paper sec. 7) ----
+mdc_add_test(collide)
+
 # ---- pictures ----
 mdc_add_test(png)
 mdc_add_test(render)
@@ -115,6 +135,14 @@ if(TARGET mdc_examples_support)
   # exits 77 (skipped) when xmllint is not installed
   add_test(NAME plot_xmllint COMMAND test_plot --xmllint "${MDC_XMLLINT}")
   set_tests_properties(plot_xmllint PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+  # the page of meshdecomp --html (issue 20); viewer_screenshot opens it in
+  # headless Chromium and exits 77 (skipped) when Chromium is not installed
+  mdc_add_test(viewer SHARED)
+  target_link_libraries(test_viewer PRIVATE mdc_examples_support)
+  target_include_directories(test_viewer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+  find_program(MDC_CHROMIUM NAMES chromium chromium-browser)
+  add_test(NAME viewer_screenshot COMMAND test_viewer --chromium "${MDC_CHROMIUM}")
+  set_tests_properties(viewer_screenshot PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
 # ---- the decomposer program ----

@@ -98,10 +98,18 @@ MDC_API const char *mdc_status_string(mdc_status status);
 MDC_API const char *mdc_status_name(mdc_status status);
 
 /* ------------------------------------------------------------------------ */
-/* Diagnostics: where and why a call failed. */
+/* Diagnostics: where and why a call failed, or what a call that succeeded
+ * warns about. After a failure, status is the status returned. After a
+ * success, status is MDC_OK and message is empty, unless the call has a
+ * warning to give (something in the input it read past): then message
+ * holds it, and line, offset and face say where, as for an error.
+ * MDC_DIAG_HAS_WARNING tells the two apart. Only the mesh readers warn so
+ * far (docs/formats.md lists when); a warning never changes the result. */
 
 #define MDC_DIAG_NONE UINT64_MAX
 #define MDC_DIAG_MESSAGE_SIZE 256
+/* 1 when d (a filled mdc_diag *) holds the warning of a call that succeeded. */
+#define MDC_DIAG_HAS_WARNING(d) ((d)->status == MDC_OK && (d)->message[0] != '\0')
 
 typedef struct mdc_diag {
     mdc_status status; /* the status the call returned */
@@ -152,15 +160,17 @@ typedef enum mdc_format {
     MDC_FORMAT_PLY_BINARY_BE = 6,
     MDC_FORMAT_STL = 7,           /* reading: either STL; writing: binary */
     MDC_FORMAT_STL_ASCII = 8,
-    MDC_FORMAT_STL_BINARY = 9
+    MDC_FORMAT_STL_BINARY = 9,
+    MDC_FORMAT_GLB = 10,          /* glTF 2.0 binary (.glb); written, not read */
+    MDC_FORMAT_GLTF = 11          /* glTF 2.0 text (.gltf), buffer embedded; written, not read */
 } mdc_format;
 
 /* Returns a short static name ("obj", "ply-binary-le", "auto", ...), or
  * "unknown" for a value that is not an mdc_format. */
 MDC_API const char *mdc_format_name(mdc_format format);
 
-/* Returns the format implied by a path's extension (.obj .off .ply .stl,
- * case-insensitive), or MDC_FORMAT_AUTO when the extension is not one of
+/* Returns the format implied by a path's extension (.obj .off .ply .stl
+ * .glb .gltf, case-insensitive), or MDC_FORMAT_AUTO when the extension is not one of
  * them. The path is not opened. */
 MDC_API mdc_format mdc_format_from_path(const char *path);
 
@@ -244,7 +254,9 @@ MDC_API mdc_status mdc_mesh_create(const void *positions, mdc_scalar_type type,
  * max_polygon_vertices, max_line_length), MDC_ERROR_UNSUPPORTED (binary or
  * 4D OFF, PLY other than 1.0), MDC_ERROR_EMPTY_MESH (no faces) or
  * MDC_ERROR_OUT_OF_MEMORY. Errors carry the 1-based line (text, and the
- * header of a binary PLY) or the byte offset (binary) in diag. Numbers are
+ * header of a binary PLY) or the byte offset (binary) in diag. On success
+ * diag may hold a warning (MDC_DIAG_HAS_WARNING): an ASCII STL that ends
+ * after a whole facet without "endsolid" is read, and says so. Numbers are
  * read independently of the locale. docs/formats.md lists what each reader
  * accepts and refuses. */
 MDC_API mdc_status mdc_mesh_read_file(const char *path, mdc_format format,
@@ -358,6 +370,10 @@ typedef struct mdc_write_params {
      * so every written file reads back. Binary PLY stores doubles and is
      * always exact; binary STL stores floats. */
     int precision;
+    /* glTF: which input axis is up, 0 x, 1 y (default) or 2 z. The
+     * positions are written as read; the parent node turns this axis to
+     * +Y, glTF's up. Other formats ignore it. */
+    int up_axis;
 } mdc_write_params;
 
 MDC_API void mdc_write_params_init(mdc_write_params *params, size_t struct_size);
@@ -368,12 +384,17 @@ MDC_API void mdc_write_params_init(mdc_write_params *params, size_t struct_size)
 typedef int (*mdc_write_fn)(void *user, const void *data, size_t size);
 
 /* Writes the mesh in `format` (OBJ, OFF, PLY_ASCII, PLY_BINARY_LE,
- * PLY_BINARY_BE, PLY = binary LE, STL_ASCII, STL_BINARY, STL = binary).
- * labels may be NULL; STL carries none. Colours come from one fixed
+ * PLY_BINARY_BE, PLY = binary LE, STL_ASCII, STL_BINARY, STL = binary,
+ * GLB, GLTF). labels may be NULL; STL carries none. glTF gives each label
+ * a node "component_K" under one parent node, with its own mesh (float32
+ * positions and normals, 16- or 32-bit indices) and material (the label's
+ * colour); docs/formats.md says what else it holds. Colours come from one fixed
  * palette (the renderer's), so files and pictures agree. OBJ groups list
  * the faces label by label in increasing label order, each group in face
- * order. A binary STL header never begins with "solid". Fails with
- * MDC_ERROR_INVALID_ARGUMENT, MDC_ERROR_STRUCT_SIZE (params), MDC_ERROR_IO
+ * order. A binary STL header never begins with "solid". The same mesh,
+ * labels and params give the same bytes. Fails with
+ * MDC_ERROR_INVALID_ARGUMENT (also a used coordinate beyond the float
+ * range in binary STL or glTF, or an up_axis other than 0, 1, 2 for glTF), MDC_ERROR_STRUCT_SIZE (params), MDC_ERROR_IO
  * (the sink refused) or MDC_ERROR_OUT_OF_MEMORY (through the mesh's
  * allocator). */
 MDC_API mdc_status mdc_mesh_write(const mdc_mesh *mesh, mdc_format format,
