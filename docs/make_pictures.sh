@@ -81,4 +81,27 @@ for row in "${meshes[@]}"; do
     )
 done
 
-echo "make_pictures.sh: $(find "$out" -maxdepth 1 -type f | wc -l) files in $out, $(du -sh "$out" | cut -f1) in all"
+# The gallery (docs/gallery.md): for the first training model of each
+# category of the benchmark's own folder, our components beside the first
+# human segmentation, drawn the same way. Left as it is without the folder.
+psb="$root/../shared/data/psb"
+gallery_size="${GALLERY_SIZE:-360x360}"
+if [ -f "$psb/CATEGORIES.tsv" ]; then
+    mkdir -p "$out/gallery"
+    seen=" "
+    tail -n +2 "$psb/CATEGORIES.tsv" | while IFS=$'\t' read -r id category; do
+        case "$seen" in *" $category "*) continue ;; esac
+        seen="$seen$category "
+        echo "make_pictures.sh: gallery $category ($id)"
+        (
+            cd "$psb"
+            "$prog" "$id.off" --quiet --render "$out/gallery/${id}_ours.png" --size "$gallery_size"
+            "$prog" "$id.off" --quiet --render "$out/gallery/${id}_human.png" --size "$gallery_size" \
+                --render-labels "seg/$id/${id}_0.seg"
+        )
+    done
+else
+    echo "make_pictures.sh: no $psb: the gallery is left as it is" >&2
+fi
+
+echo "make_pictures.sh: $(find "$out" -type f | wc -l) files in $out, $(du -sh "$out" | cut -f1) in all"

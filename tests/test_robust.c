@@ -331,15 +331,17 @@ static mdc_status read_limited(const char *data, size_t size, mdc_format f, int 
 TEST(parameter_limits_are_enforced)
 {
     /* a hexagon (one polygon of 6, fan-triangulated to 4 triangles) with a
-     * comment line of 40 bytes, in each text format */
+     * comment line and a vertex line of 40 bytes or more, in each text
+     * format (comment lines are exempt from the line limit, data lines are
+     * not) */
     static const char obj[] = "# a comment line that is forty bytes long\n"
-                              "v 0 0 0\nv 1 0 0\nv 2 1 0\nv 1 2 0\nv 0 2 0\nv -1 1 0\nf 1 2 3 4 5 6\n";
+                              "v 0.000000000000000000000000000000000000 0 0\nv 1 0 0\nv 2 1 0\nv 1 2 0\nv 0 2 0\nv -1 1 0\nf 1 2 3 4 5 6\n";
     static const char off[] = "OFF\n# a comment line that is forty bytes long\n6 1 0\n"
-                              "0 0 0\n1 0 0\n2 1 0\n1 2 0\n0 2 0\n-1 1 0\n6 0 1 2 3 4 5\n";
+                              "0.000000000000000000000000000000000000 0 0\n1 0 0\n2 1 0\n1 2 0\n0 2 0\n-1 1 0\n6 0 1 2 3 4 5\n";
     static const char ply[] = "ply\nformat ascii 1.0\ncomment a comment line that is forty bytes\n"
                               "element vertex 6\nproperty double x\nproperty double y\n"
                               "property double z\nelement face 1\nproperty list uchar int vertex_indices\n"
-                              "end_header\n0 0 0\n1 0 0\n2 1 0\n1 2 0\n0 2 0\n-1 1 0\n6 0 1 2 3 4 5\n";
+                              "end_header\n0.000000000000000000000000000000000000 0 0\n1 0 0\n2 1 0\n1 2 0\n0 2 0\n-1 1 0\n6 0 1 2 3 4 5\n";
     static const char stl[] = "solid a name that makes this line forty bytes\n"
                               "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
                               "endloop\nendfacet\nfacet normal 0 0 1\nouter loop\nvertex 1 0 0\n"
@@ -375,11 +377,22 @@ TEST(parameter_limits_are_enforced)
                           MDC_ERROR_LIMIT_EXCEEDED);
         }
         {
-            /* lines: the longest passes at its length and fails one below */
-            size_t longest = 0, run = 0;
-            for (size_t k = 0; k < files[i].size; ++k) {
-                run = files[i].data[k] == '\n' ? 0 : run + 1;
-                if (run > longest) longest = run;
+            /* lines: the longest that carries data passes at its length and
+             * fails one below (comment lines are exempt from the limit) */
+            size_t longest = 0, run = 0, start = 0;
+            for (size_t k = 0; k <= files[i].size; ++k) {
+                if (k < files[i].size && files[i].data[k] != '\n') {
+                    ++run;
+                    continue;
+                }
+                {
+                    const char *ln = (const char *)files[i].data + start;
+                    int comment = run > 0 && (ln[0] == '#' || (run >= 8 && strncmp(ln, "comment ", 8) == 0) ||
+                                              (run >= 9 && strncmp(ln, "obj_info ", 9) == 0));
+                    if (!comment && run > longest) longest = run;
+                }
+                run = 0;
+                start = k + 1;
             }
             ASSERT_GE(longest, 40);
             ASSERT_STATUS(read_limited(files[i].data, files[i].size, files[i].f, 3, longest, &d), MDC_OK);
