@@ -125,6 +125,18 @@ static void decomp_params(fz_bytes *b, mdc_decomp_params *p)
     p->noise_threshold = FZ_PICK(b, noise);
     p->split_cut_triangles = (f >> 3) & 1;
     p->min_component_area = FZ_PICK(b, areas);
+    {
+        /* the crease stage's fields from bits already read, so that the
+         * bytes the corpus's inputs give later fields stay where they were */
+        static const double angles[] = {5.0, 0.0, 1.0, 2.0, 10.0, 30.0, 90.0, 180.0};
+        static const double bridges[] = {1.0, 0.0, 0.5, 100.0};
+        static const double bands[] = {1.0, 0.0, 4.0, 100.0};
+        p->paper_only = (f >> 4) & 1;
+        p->crease_angle = angles[(f >> 5) & 7];
+        p->crease_bridge = bridges[(f >> 1) & 3];
+        p->crease_band = bands[(f >> 2) & 3];
+        p->crease_strength = (f & 0x40) ? 8.0 : 0.0;
+    }
     if ((f & 0xe0) == 0xe0) {
         /* now and then, a value the call must refuse */
         switch (fz_u8(b) % 5) {
