@@ -561,35 +561,38 @@ typedef struct mdc_decomp_params {
                                          component, and only that) */
     double min_component_area;        /* merge components below this fraction
                                          of the part's area (0.01) */
-    /* Stages added to the paper's method (docs/algorithm.md, "Beyond the
-     * paper"), each with its own fields below. */
+    /* Stages added to the paper's method, each with its own fields below
+     * (docs/algorithm.md section 6: what each does, and the cross-validated
+     * figures that chose the defaults). Crease regions: after the paper's
+     * components, the concave creases of each component (the minima rule:
+     * people cut where a surface folds inwards) split it into the regions
+     * that closed crease loops enclose. */
     int paper_only;                   /* nonzero: the paper's method alone,
                                          every added stage off, so that its
                                          figures can be reproduced
                                          (default 0) */
-    double crease_angle;              /* crease regions: a concave edge whose
-                                         faces' normals differ by more than
-                                         this many degrees is a crease edge,
-                                         and the faces of a component that
-                                         closed crease loops enclose become
-                                         components of their own (default
-                                         see docs; 0: off; at most 180) */
+    double crease_angle;              /* degrees (default 5; 0: off; at most
+                                         180): a concave edge whose faces'
+                                         normals differ by more than this, as
+                                         a mesh of 16k triangles over the
+                                         same surface would show it, is a
+                                         crease edge */
     double crease_bridge;             /* an open end of a crease curve is
                                          joined by the shortest path to a
                                          crease within this many times the
-                                         curve's length (default see docs;
-                                         0: no bridges; at most 100) */
+                                         curve's length (default 1; 0: no
+                                         bridges; at most 100) */
     double crease_strength;           /* degrees: two crease regions of one
                                          component join again when their
                                          common boundary folds inwards by
                                          less than this on average (default
-                                         see docs; 0: never; at most 180) */
+                                         0: never; at most 180) */
     double crease_band;               /* a crease region that lies between a
                                          crease and another component, lower
                                          than this many of its radii, joins
                                          that component: the crease replaces
-                                         the nearby sweep cut (default see
-                                         docs; 0: never; at most 100) */
+                                         the nearby sweep cut (default 1;
+                                         0: never; at most 100) */
 } mdc_decomp_params;
 
 MDC_API void mdc_decomp_params_init(mdc_decomp_params *params, size_t struct_size);
