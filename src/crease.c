@@ -550,6 +550,24 @@ static int runs(const uint32_t *tv, uint32_t a, uint32_t b)
 static int orient_normals(const mdc__alloc *al, const mdc_mesh *m, const double *q, double *normal)
 {
     const size_t nf = m->nf;
+    if (m->stats.inconsistent_edges == 0 && m->stats.nonmanifold_edges == 0 &&
+        m->stats.nonmanifold_vertices == 0) {
+        /* every part is one patch wound alike already: one pass in triangle
+         * order sums each part's volume */
+        double *vol = (double *)mdc__calloc_array(al, m->nparts ? m->nparts : 1, sizeof(double));
+        if (!vol) return 0;
+        for (size_t f = 0; f < nf; ++f) {
+            const uint32_t *tf = m->tri + 3 * f;
+            const double *a = q + 3 * (size_t)tf[0], *b = q + 3 * (size_t)tf[1], *c = q + 3 * (size_t)tf[2];
+            vol[m->face_part[f]] += a[0] * (b[1] * c[2] - b[2] * c[1]) + a[1] * (b[2] * c[0] - b[0] * c[2]) +
+                                    a[2] * (b[0] * c[1] - b[1] * c[0]);
+        }
+        for (size_t t = 0; t < nf; ++t)
+            if (vol[m->face_part[t]] < 0.0)
+                for (int k = 0; k < 3; ++k) normal[3 * t + k] = -normal[3 * t + k];
+        mdc__free(al, vol);
+        return 1;
+    }
     int8_t *flip = (int8_t *)mdc__calloc_array(al, nf, 1); /* 0 unseen, 1 kept, -1 turned */
     uint32_t *queue = (uint32_t *)mdc__malloc_array(al, nf, sizeof(uint32_t));
     if (!flip || !queue) {
