@@ -1522,7 +1522,7 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
         }
         for (uint32_t vi = 0; vi < p->views; ++vi) {
             view v;
-            int nbands, b0, b1;
+            int nbands, b0, b1, one_band;
             size_t na = 0;
             memset(&v, 0, sizeof v);
             for (size_t i = 0; i < c->nv; ++i)
@@ -1535,9 +1535,10 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
              * triangles that reach it, not all of them. */
             nbands = (v.vy1 - v.vy0 + band_rows - 1) / band_rows;
             memset(c->band_off, 0, ((size_t)nbands + 1) * sizeof *c->band_off);
+            one_band = nbands == 1;
             /* `active` holds each triangle's first band until the lists
              * are built (bands number at most the height, below 2^16) */
-            for (size_t f = 0; f < c->nf; ++f) {
+            for (size_t f = 0; f < c->nf && !one_band; ++f) {
                 c->active[f] = UINT32_MAX;
                 if (tri_bands(c, &v, f, band_rows, halo, nbands, &b0, &b1)) {
                     c->active[f] = (uint32_t)b0;
@@ -1548,7 +1549,7 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
                 c->band_off[b + 1] += c->band_off[b];
                 c->band_next[b] = c->band_off[b];
             }
-            for (size_t f = 0; f < c->nf; ++f)
+            for (size_t f = 0; f < c->nf && !one_band; ++f)
                 if (c->active[f] != UINT32_MAX) c->order[c->band_next[c->active[f]]++] = (uint32_t)f;
             for (int b = 0; b < nbands; ++b) {
                 int y0 = v.vy0 + b * band_rows, y1 = y0 + band_rows;
@@ -1565,7 +1566,15 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
                     c->z[i] = FLT_MAX;
                     c->id[i] = NONE_ID;
                 }
-                for (size_t i = c->band_off[b]; i < c->band_off[b + 1]; ++i)
+                if (one_band) {
+                    /* one band (most pictures): every triangle, no lists */
+                    for (size_t f = 0; f < c->nf; ++f) {
+                        const uint32_t *t = c->tri + 3 * f;
+                        raster_triangle(c, c->scr + 3 * (size_t)t[0], c->scr + 3 * (size_t)t[1],
+                                        c->scr + 3 * (size_t)t[2], (uint32_t)f, p->cull_backfaces);
+                    }
+                }
+                for (size_t i = c->band_off[b]; i < c->band_off[b + 1] && !one_band; ++i)
                     c->active[na++] = c->order[i];
                 for (size_t i = 0; i < na; ++i) {
                     uint32_t f = c->active[i];
