@@ -1244,6 +1244,13 @@ int main(int argc, char **argv)
 
     st = mdc_mesh_read_file(o.input, o.format, &o.mesh, &mesh, &d);
     if (st != MDC_OK) return fail_run(&r, st, &d);
+    if (MDC_DIAG_HAS_WARNING(&d) && !o.quiet) {
+        /* read, with something to say (an ASCII STL without endsolid) */
+        if (d.line != MDC_DIAG_NONE)
+            fprintf(stderr, "meshdecomp: %s:%lld: warning: %s\n", o.input, (long long)d.line, d.message);
+        else
+            fprintf(stderr, "meshdecomp: %s: warning: %s\n", o.input, d.message);
+    }
     r.mesh = mesh;
     r.t_load = now_seconds() - r.prog.start;
 

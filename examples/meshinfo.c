@@ -309,6 +309,14 @@ int main(int argc, char **argv)
             failed = 1;
             continue;
         }
+        /* the file was read, but the reader has something to say (an ASCII
+         * STL whose endsolid is missing): one line, and exit 0 */
+        if (MDC_DIAG_HAS_WARNING(&d)) {
+            if (d.line != MDC_DIAG_NONE)
+                fprintf(stderr, "meshinfo: %s:%lld: warning: %s\n", argv[i], (long long)d.line, d.message);
+            else
+                fprintf(stderr, "meshinfo: %s: warning: %s\n", argv[i], d.message);
+        }
         s.struct_size = sizeof s;
         if (mdc_mesh_get_stats(m, &s) == MDC_OK) {
             if (o.json) print_json(argv[i], m, &s);

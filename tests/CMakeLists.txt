@@ -88,6 +88,11 @@ set_tests_properties(gltf_validator PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 # for the file, @SEG@ for a .seg whose labels are then counted).
 set(MDC_HOSTILE_DECOMP_ARGS "--quiet;--seg;@SEG@;@FILE@" CACHE STRING "Arguments of meshdecomp_cli in the hostile tests")
 if(TARGET meshinfo)
+  # a file read with a warning (an ASCII STL without endsolid): one line
+  # naming the file and its line, exit 0, and the stats on stdout
+  add_test(NAME meshinfo_warning COMMAND meshinfo --json ${CMAKE_CURRENT_SOURCE_DIR}/data/io/good/stl_ascii_missing_endsolid.stl)
+  set_tests_properties(meshinfo_warning PROPERTIES
+    PASS_REGULAR_EXPRESSION "meshinfo: [^\n]*stl_ascii_missing_endsolid\\.stl:8: warning: [^\n]*endsolid")
   set(_mdc_decomp "")
   if(TARGET meshdecomp_cli)
     # $<SEMICOLON> keeps the list one argument of the command line
