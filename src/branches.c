@@ -3,7 +3,7 @@
  * area of its ATLs), remove it, and let the chains it leaves re-form.
  *
  * Based on: Li et al., I3D 2001, sec. 5 ("Branch", "Ordering of Branch");
- * ../shared/paper/READING.md sec. 3 (exact ATL areas instead of length x
+ * docs/algorithm.md sec. 3 (exact ATL areas instead of length x
  * mean perimeter; peeling).
  *
  * The forest is kept as chains: maximal paths whose inner vertices have

@@ -4,7 +4,7 @@
  * reported per input face.
  *
  * Based on: Li et al., I3D 2001, sec. 6 ("Component Extraction");
- * ../shared/paper/READING.md sec. 4 (leftovers by connectivity). */
+ * docs/algorithm.md sec. 5 (leftovers by connectivity). */
 #include "sweep.h"
 
 #include "heap.h"

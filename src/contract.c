@@ -6,7 +6,7 @@
  * Based on: X. Li, T. W. Toon, T. S. Tan, Z. Huang, "Decomposing Polygon
  * Meshes for Interactive Applications", I3D 2001, sec. 4, sec. 5 (virtual
  * edges) and Appendix A; H. Hoppe, "Progressive Meshes", SIGGRAPH 1996 (edge
- * collapse); ../shared/paper/READING.md sec. 1 for the open points.
+ * collapse); docs/algorithm.md sec. 1 for the open points.
  *
  * Data layout. Vertex slots are the mesh's vertices; contracting (u, v)
  * moves the surviving slot u to the midpoint and retires v. A frozen vertex

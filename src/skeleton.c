@@ -3,7 +3,7 @@
  *
  * Based on: Li et al., I3D 2001, sec. 5 ("Virtual Edge and Skeletal Tree");
  * J. B. Kruskal, "On the shortest spanning subtree of a graph", Proc. AMS
- * 1956; ../shared/paper/READING.md sec. 2 (virtual edges cost more than any
+ * 1956; docs/algorithm.md sec. 2 (virtual edges cost more than any
  * skeletal edge, so they only join what skeletal edges do not).
  *
  * One refinement: the minimum spanning tree decides which edge of each

@@ -7,7 +7,7 @@
  *
  * Based on: Li et al., I3D 2001, sec. 3 (critical points, components) and
  * sec. 6 (sweep plane movement, cross-section, orientation n_s, F and T);
- * ../shared/paper/READING.md sec. 4 for the open points; docs/algorithm.md
+ * docs/algorithm.md sec. 4 for the open points; docs/algorithm.md
  * for what was chosen and the measurements behind it.
  *
  * The profile is analysed once the branch's sweep ends, with windows on
