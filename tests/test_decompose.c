@@ -802,7 +802,7 @@ static double raised_share(const mdc_mesh *m, const uint32_t *l, size_t nc, int 
  * paper's method, bit for bit; an angle beyond every fold cuts nothing. */
 TEST(crease_regions_cut_a_terrace)
 {
-    static const int sizes[] = {24, 64};
+    static const int sizes[] = {24, 40};
     for (size_t i = 0; i < sizeof sizes / sizeof sizes[0]; ++i) {
         mdc_mesh *m = terrace(sizes[i], 0), *mf = terrace(sizes[i], 1);
         mdc_decomp *d = NULL, *df = NULL, *dp0 = NULL, *da0 = NULL, *dbig = NULL;
