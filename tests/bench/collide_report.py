@@ -91,7 +91,7 @@ def main():
                 print("| ours %s %s | %s | %s |" % (bv, top, " | ".join(fmt(v, 1) for v in row),
                                                     " / ".join(fmt(c, 0) for c in cs)))
     for model, prefix in (("bunny", "build"), ("ant", "ant_build")):
-        print("\n### %s, build (median of 11 builds)\n" % model)
+        print("\n### %s, build (median of 11 or 21 builds)\n" % model)
         print("| system | build ms | nodes | depth | volume sum | components | decompose ms |")
         print("|---|---|---|---|---|---|---|")
         if model == "bunny":

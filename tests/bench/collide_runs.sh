@@ -19,19 +19,28 @@ for d in sparse:0.25 normal:0.5 dense:1.0; do
   zcat $C/ref/pairs_bunny_loop1_K14_${n}_first_5000.txt.gz > ref_$n.txt
   head -300 ref_$n.txt > ref300_$n.txt
 done
-# first contact, 5000 steps; the pair logs against the reference
+# first contact, 5000 steps; the pair logs against the reference. Three
+# runs of everything, six more of OBB and 18-DOP (bunny and ant in turn):
+# the machine is shared and single runs vary by 30%
 for rep in 1 2 3; do for d in sparse normal dense; do for bv in obb kdop18 aabb; do for top in topdown components; do
   $B $M bunny_loop1_K14_$d.scn --bv $bv --top $top --mode first --pairs runs/pairs_first_${d}_${bv}_${top}.txt > runs/first_${d}_${bv}_${top}_$rep.log 2>&1
   [ $rep = 1 ] && { cmp -s runs/pairs_first_${d}_${bv}_${top}.txt ref_$d.txt && echo "$d $bv $top first: pair log identical" || echo "$d $bv $top first: pair log DIFFERS"; }
 done; done; done; done
-# all contacts, the first 300 steps
+for rep in 4 5 6 7 8 9; do for d in sparse normal dense; do for bv in obb kdop18; do for top in topdown components; do
+  $B $M bunny_loop1_K14_$d.scn --bv $bv --top $top --mode first > runs/first_${d}_${bv}_${top}_$rep.log 2>&1
+  $B $A ant_K16_$d.scn --bv $bv --top $top --mode first > runs/ant_first_${d}_${bv}_${top}_$rep.log 2>&1
+done; done; done; done
+# all contacts, the first 300 steps (three more runs of OBB below)
 for rep in 1 2 3; do for d in sparse normal dense; do for bv in obb kdop18; do for top in topdown components; do
   $B $M bunny_loop1_K14_$d.scn --bv $bv --top $top --mode all --steps 300 --pairs runs/pairs_all_${d}_${bv}_${top}.txt > runs/all_${d}_${bv}_${top}_$rep.log 2>&1
   [ $rep = 1 ] && { cmp -s runs/pairs_all_${d}_${bv}_${top}.txt ref300_$d.txt && echo "$d $bv $top all (300 steps): pair log identical" || echo "$d $bv $top all: pair log DIFFERS"; }
 done; done; done; done
+for rep in 4 5 6; do for d in sparse normal dense; do for top in topdown components; do
+  $B $M bunny_loop1_K14_$d.scn --bv obb --top $top --mode all --steps 300 > runs/all_${d}_obb_${top}_$rep.log 2>&1
+done; done; done
 # builds
 for bv in obb kdop18 aabb; do for top in topdown components; do
-  $B $M bunny_loop1_K14_sparse.scn --bv $bv --top $top --mode first --steps 1 --build-reps 11 > runs/build_${bv}_${top}.log 2>&1
+  $B $M bunny_loop1_K14_sparse.scn --bv $bv --top $top --mode first --steps 1 --build-reps 21 > runs/build_${bv}_${top}.log 2>&1
 done; done
 # the ant x 16
 for rep in 1 2 3; do for d in sparse normal dense; do for bv in obb kdop18; do for top in topdown components; do
