@@ -666,15 +666,6 @@ void mdc_png_params_init(mdc_png_params *p, size_t struct_size)
 
 /* The Paeth predictor, written with selects only (p - a = b - c and so
  * on), so that the compiler can run it over many bytes at once. */
-static int paeth(int a, int b, int c)
-{
-    int pa = b - c, pb = a - c, pc = a + b - 2 * c;
-    pa = pa < 0 ? -pa : pa;
-    pb = pb < 0 ? -pb : pb;
-    pc = pc < 0 ? -pc : pc;
-    return pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
-}
-
 /* The filter heuristic's cost of a filtered row: the sum of its bytes'
  * sizes as signed differences. A row holds at most 4 * 16384 bytes, so
  * the sum fits 32 bits. */
@@ -715,8 +706,18 @@ static void filter_row(int f, const unsigned char *restrict cur,
     default:
         /* Paeth with no left neighbour predicts the byte above */
         for (i = 0; i < m; ++i) out[i] = (unsigned char)(cur[i] - prev[i]);
-        for (; i < n; ++i)
-            out[i] = (unsigned char)(cur[i] - paeth(cur[i - bpp], prev[i], prev[i - bpp]));
+        for (; i < n; ++i) {
+            /* the Paeth predictor (a if nearest, then b, then c) as two
+             * selects, which the compiler turns into vector code */
+            int a = cur[i - bpp], b = prev[i], c = prev[i - bpp];
+            int pa = b - c, pb = a - c, pc = a + b - 2 * c, pred;
+            pa = pa < 0 ? -pa : pa;
+            pb = pb < 0 ? -pb : pb;
+            pc = pc < 0 ? -pc : pc;
+            pred = pb <= pc ? b : c;
+            pred = pa <= pb && pa <= pc ? a : pred;
+            out[i] = (unsigned char)(cur[i] - pred);
+        }
         break;
     }
 }
@@ -746,7 +747,14 @@ int mdc__png_filter(const mdc__alloc *al, const unsigned char *pixels, uint32_t 
                 cur[3 * (size_t)x + 2] = src[4 * (size_t)x + 2];
             }
         }
-        if (filter < 0) {
+        if (filter < 0 && y > 0 && memcmp(cur, prev, rowbytes) == 0 &&
+            (cur[0] != 0 || memcmp(cur, cur + 1, rowbytes - 1) != 0)) {
+            /* a row like the one above and not all zeros (a run of
+             * background): Up makes it all zeros, whose cost no filter
+             * before it reaches, so it is the heuristic's choice */
+            best = 2;
+            memset(dst + 1, 0, rowbytes);
+        } else if (filter < 0) {
             uint64_t best_cost = UINT64_MAX;
             for (int f = 0; f < 5; ++f) {
                 uint64_t cost;

@@ -436,6 +436,9 @@ typedef struct ctx {
     uint32_t *pkey;            /* per pixel of a band and a row above and below it: */
     float *pzlo, *pzhi;        /* see pixel_stats() */
     unsigned char *pdone;      /* per pixel of a band: already in the output */
+    unsigned char *puni;       /* per pixel, as pkey: its k * k samples hold one id */
+    int *rlo, *rhi;            /* per sample row of the band: the first and last
+                                * column (from bx0) a triangle's span reached */
     float *z;
     uint32_t *id;
     unsigned char *rgba;       /* 4 per sample */
@@ -696,6 +699,8 @@ static void raster_triangle(ctx *c, const double *a, const double *b, const doub
         if ((double)xs < lo) ++xs;
         xe = (int)hi;
         if (xs > xe) continue;
+        if (xs - c->bx0 < c->rlo[y - c->by0]) c->rlo[y - c->by0] = xs - c->bx0;
+        if (xe - c->bx0 > c->rhi[y - c->by0]) c->rhi[y - c->by0] = xe - c->bx0;
         px = xs + 0.5 - ax;
         wb = e1x * px + wb0;
         wd = e2x * px + wd0;
@@ -985,23 +990,76 @@ static int on_outline(const ctx *c, const view *v, int bx, int by, int rs, int r
  * MIXED_KEY when they differ; 0 for all without face colours) and the
  * least and largest depth keys of its samples. Row r of the arrays is the
  * pixel row starting at sample row sy0 + (r - 1) k. */
+/* The pixels [*a, *b] of the pixel row whose samples start at band row by
+ * (inside the band) that some triangle's span reached; the others hold
+ * the background only. */
+static void pixel_reach(const ctx *c, int by, int *a, int *b)
+{
+    int lo = c->bw, hi = -1;
+    for (int j = 0; j < c->k; ++j) {
+        lo = c->rlo[by + j] < lo ? c->rlo[by + j] : lo;
+        hi = c->rhi[by + j] > hi ? c->rhi[by + j] : hi;
+    }
+    *a = lo / c->k;
+    *b = hi < 0 ? -1 : hi / c->k;
+}
+
+/* Also the flag `puni`: whether the pixel's k * k samples hold one id. */
 static void pixel_stats(ctx *c, int sy0, int sy1)
 {
     int k = c->k, pw = c->bw / k, nrows = (sy1 - sy0) / k + 2;
+    size_t bw = (size_t)c->bw;
     for (int r = 0; r < nrows; ++r) {
-        int sy = sy0 + (r - 1) * k;
+        int sy = sy0 + (r - 1) * k, pa, pb;
         uint32_t *key = c->pkey + (size_t)r * (size_t)pw;
         float *zlo = c->pzlo + (size_t)r * (size_t)pw, *zhi = c->pzhi + (size_t)r * (size_t)pw;
+        unsigned char *uni = c->puni + (size_t)r * (size_t)pw;
         if (sy < c->by0 || sy + k > c->by0 + c->bh) {
             for (int px = 0; px < pw; ++px) key[px] = NO_KEY;
             continue;
         }
+        pixel_reach(c, sy - c->by0, &pa, &pb);
         for (int px = 0; px < pw; ++px) {
-            const uint32_t *ids = c->id + (size_t)(sy - c->by0) * (size_t)c->bw + (size_t)px * (size_t)k;
+            const uint32_t *ids = c->id + (size_t)(sy - c->by0) * bw + (size_t)px * (size_t)k;
             const float *zs = c->z + (ids - c->id);
-            uint32_t kk0 = 0;
+            uint32_t kk0 = 0, t0 = ids[0];
             float lo = FLT_MAX, hi = -FLT_MAX;
-            int bg = 0, mixed = 0;
+            int bg = 0, mixed = 0, same = 1;
+            if (px < pa || px > pb) {
+                /* no span reached these samples: all background */
+                key[px] = NO_KEY;
+                zlo[px] = FLT_MAX;
+                zhi[px] = -FLT_MAX;
+                uni[px] = 1;
+                continue;
+            }
+            if (k == 3) {
+                /* the examples' supersampling, unrolled */
+                const uint32_t *r1 = ids + bw, *r2 = ids + 2 * bw;
+                same = (ids[1] == t0) & (ids[2] == t0) & (r1[0] == t0) & (r1[1] == t0) &
+                       (r1[2] == t0) & (r2[0] == t0) & (r2[1] == t0) & (r2[2] == t0);
+            } else {
+                for (int j = 0; j < k; ++j)
+                    for (int i = 0; i < k; ++i) same &= ids[(size_t)j * bw + (size_t)i] == t0;
+            }
+            uni[px] = (unsigned char)same;
+            if (same) {
+                /* what the loop below gives for k * k samples of t0 */
+                if (t0 == NONE_ID) {
+                    key[px] = NO_KEY;
+                } else {
+                    for (int j = 0; j < k; ++j)
+                        for (int i = 0; i < k; ++i) {
+                            float z = zs[(size_t)j * bw + (size_t)i];
+                            lo = z < lo ? z : lo;
+                            hi = z > hi ? z : hi;
+                        }
+                    key[px] = c->tri_key ? c->tri_key[t0] : 0;
+                }
+                zlo[px] = lo;
+                zhi[px] = hi;
+                continue;
+            }
             for (int j = 0; j < k; ++j)
                 for (int i = 0; i < k; ++i) {
                     size_t o = (size_t)j * (size_t)c->bw + (size_t)i;
@@ -1092,6 +1150,9 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1, unsigned char *p
     for (int sy = sy0; sy < sy1; sy += k) {
         int by = sy - c->by0, prow = (sy - sy0) / k;
         unsigned char *done = c->pdone + (size_t)prow * (size_t)pw;
+        const unsigned char *puni = c->puni + (size_t)(prow + 1) * (size_t)pw;
+        int pa, pb;
+        pixel_reach(c, by, &pa, &pb);
         unsigned char *out = pixels + (size_t)(sy / k) * stride + 4 * (size_t)(c->bx0 / k);
         for (int bx = 0; bx < c->bw; bx += k) {
             /* the distinct triangles of this pixel's samples */
@@ -1103,12 +1164,22 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1, unsigned char *p
             const uint32_t *ids = c->id + (size_t)by * bw + (size_t)bx;
             uint32_t t0 = ids[0];
             int ng = 0, uniform = 1, interior;
-            for (int j = 0; j < k && uniform; ++j)
-                for (int i = 0; i < k; ++i)
-                    if (ids[(size_t)j * bw + (size_t)i] != t0) {
-                        uniform = 0;
-                        break;
-                    }
+            if (direct && (bx / k < pa || bx / k > pb)) {
+                /* no span reached these samples: the output already
+                 * holds the background */
+                done[bx / k] = 1;
+                continue;
+            }
+            if (outlines) {
+                uniform = puni[bx / k];
+            } else {
+                for (int j = 0; j < k && uniform; ++j)
+                    for (int i = 0; i < k; ++i)
+                        if (ids[(size_t)j * bw + (size_t)i] != t0) {
+                            uniform = 0;
+                            break;
+                        }
+            }
             done[bx / k] = 0;
             if (uniform && t0 == NONE_ID && direct) {
                 /* the output already holds the background */
@@ -1334,6 +1405,9 @@ static void ctx_free(ctx *c)
     mdc__free(&c->al, c->pzlo);
     mdc__free(&c->al, c->pzhi);
     mdc__free(&c->al, c->pdone);
+    mdc__free(&c->al, c->puni);
+    mdc__free(&c->al, c->rlo);
+    mdc__free(&c->al, c->rhi);
 }
 
 /* The bands [*b0, *b1] (of `rows` sample rows each, from the viewport's
@@ -1506,6 +1580,9 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
             c->pzlo = (float *)mdc__malloc_array(&c->al, pixel_cap, sizeof(float));
             c->pzhi = (float *)mdc__malloc_array(&c->al, pixel_cap, sizeof(float));
             c->pdone = (unsigned char *)mdc__malloc_array(&c->al, pixel_cap, 1);
+            c->puni = (unsigned char *)mdc__malloc_array(&c->al, pixel_cap, 1);
+            c->rlo = (int *)mdc__malloc_array(&c->al, rows, sizeof(int));
+            c->rhi = (int *)mdc__malloc_array(&c->al, rows, sizeof(int));
         }
         if (p->outlines && (p->face_rgb || c->face_color) && c->nf) {
             c->tri_key = (uint32_t *)mdc__malloc_array(&c->al, c->nf, sizeof(uint32_t));
@@ -1513,7 +1590,8 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
             for (size_t f = 0; f < c->nf; ++f) c->tri_key[f] = color_key(c, (uint32_t)f);
         }
         if (!c->z || !c->id || !c->rgba || !c->order || !c->active || !c->band_off ||
-            !c->band_next || !c->pkey || !c->pzlo || !c->pzhi || !c->pdone)
+            !c->band_next || !c->pkey || !c->pzlo || !c->pzhi || !c->pdone ||
+            !c->puni || !c->rlo || !c->rhi)
             goto oom;
 
         for (uint32_t y = 0; y < p->height; ++y) {
@@ -1565,6 +1643,10 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
                 for (size_t i = 0; i < nb; ++i) {
                     c->z[i] = FLT_MAX;
                     c->id[i] = NONE_ID;
+                }
+                for (int r = 0; r < c->bh; ++r) {
+                    c->rlo[r] = c->bw;
+                    c->rhi[r] = -1;
                 }
                 if (one_band) {
                     /* one band (most pictures): every triangle, no lists */
