@@ -28,6 +28,7 @@
 #define BAND_SAMPLES ((size_t)1 << 20)
 #define MAX_VIEWS 16u
 #define MAX_SUPERSAMPLE 8u
+#define TILE_W 32 /* samples of a band row per tile of raster_band() */
 #define MAX_LINE_WIDTH 256.0
 /* recolouring draws on at least this many palette entries */
 #define PALETTE_MIN 12u
@@ -439,6 +440,9 @@ typedef struct ctx {
     unsigned char *puni;       /* per pixel, as pkey: its k * k samples hold one id */
     int *rlo, *rhi;            /* per sample row of the band: the first and last
                                 * column (from bx0) a triangle's span reached */
+    float *tmax;               /* per TILE_W samples of a band row: their farthest
+                                * depth once the front faces are drawn */
+    int tiles;                 /* tiles per band row */
     float *z;
     uint32_t *id;
     unsigned char *rgba;       /* 4 per sample */
@@ -654,7 +658,7 @@ static void span_limit(double g, double inv_g, double w0, double ax, double *lo,
  * nearer than what is there; of two equal depths the lower id wins, so
  * that the result does not depend on the order triangles come in. */
 static void raster_triangle(ctx *c, const double *a, const double *b, const double *d,
-                            uint32_t id, int cull)
+                            uint32_t id, int cull, int pass)
 {
     double area, inv, ax, ay, bx, by, dx, dy;
     int x0, x1, y0, y1, xs, xe;
@@ -666,6 +670,8 @@ static void raster_triangle(ctx *c, const double *a, const double *b, const doub
     /* y points down, so a triangle counter-clockwise toward the eye has a
      * negative area here */
     if (cull && area > 0.0) return;
+    /* front faces in pass 0, back faces in pass 1 (see raster_band) */
+    if ((area > 0.0) != (pass == 1)) return;
     if (!clamp_span(min3(ax, bx, dx), max3(ax, bx, dx), c->bx0, c->bx0 + c->bw, &x0, &x1))
         return;
     if (!clamp_span(min3(ay, by, dy), max3(ay, by, dy), c->by0, c->by0 + c->bh, &y0, &y1))
@@ -704,6 +710,22 @@ static void raster_triangle(ctx *c, const double *a, const double *b, const doub
         px = xs + 0.5 - ax;
         wb = e1x * px + wb0;
         wd = e2x * px + wd0;
+        if (pass == 1) {
+            /* The depth is affine along the row: its least over the span
+             * is at an end. Where it is (with a margin far above the
+             * rounding of the steps and of float) beyond the farthest
+             * depth of every tile the span meets, no sample can pass the
+             * depth test, and the row is skipped. */
+            double pe = xe + 0.5 - ax;
+            double z0 = za + wb * dzb + wd * dzd;
+            double z1 = za + (e1x * pe + wb0) * dzb + (e2x * pe + wd0) * dzd;
+            double zl = z0 < z1 ? z0 : z1;
+            double lim = zl - 1e-5 * (fabs(zl) + fabs(dzb) + fabs(dzd));
+            const float *tm = c->tmax + (size_t)(y - c->by0) * (size_t)c->tiles;
+            int t0 = (xs - c->bx0) / TILE_W, t1 = (xe - c->bx0) / TILE_W, hidden = 1;
+            for (int t = t0; t <= t1 && hidden; ++t) hidden = (double)tm[t] < lim;
+            if (hidden) continue;
+        }
         for (int i = xs - c->bx0, iend = xe - c->bx0; i <= iend; ++i, wb += e1x, wd += e2x) {
             /* a small negative slack closes hairline cracks between
              * neighbours without visibly growing triangles */
@@ -714,6 +736,49 @@ static void raster_triangle(ctx *c, const double *a, const double *b, const doub
                     irow[i] = id;
                 }
             }
+        }
+    }
+}
+
+/* Draws triangles list[0..n) (0..n without a list) into the band: the
+ * front faces, then the farthest depth of each tile, then the back faces,
+ * whose rows behind every tile they meet are skipped (on a closed mesh,
+ * nearly all of them). The depth test's order does not matter (equal
+ * depths go to the lower id), so the band is the same as drawn in any
+ * order. */
+static void raster_band(ctx *c, const uint32_t *list, size_t n)
+{
+    const uint32_t *tri = c->tri;
+    int cull = c->p->cull_backfaces;
+    c->tiles = (c->bw + TILE_W - 1) / TILE_W;
+    for (int pass = 0; pass < (cull ? 1 : 2); ++pass) {
+        if (pass == 1) {
+            for (int r = 0; r < c->bh; ++r) {
+                const float *z = c->z + (size_t)r * (size_t)c->bw;
+                float *tm = c->tmax + (size_t)r * (size_t)c->tiles;
+                for (int t = 0; t < c->tiles; ++t) {
+                    int x0 = t * TILE_W, x1 = x0 + TILE_W < c->bw ? x0 + TILE_W : c->bw, x;
+                    float m[8], mm = -FLT_MAX;
+                    if (x1 <= c->rlo[r] || x0 > c->rhi[r]) {
+                        tm[t] = FLT_MAX; /* no span reached it: all FLT_MAX */
+                        continue;
+                    }
+                    /* eight running maxima side by side, which the
+                     * compiler keeps in vector registers */
+                    for (int j = 0; j < 8; ++j) m[j] = -FLT_MAX;
+                    for (x = x0; x + 8 <= x1; x += 8)
+                        for (int j = 0; j < 8; ++j) m[j] = z[x + j] > m[j] ? z[x + j] : m[j];
+                    for (; x < x1; ++x) mm = z[x] > mm ? z[x] : mm;
+                    for (int j = 0; j < 8; ++j) mm = m[j] > mm ? m[j] : mm;
+                    tm[t] = mm;
+                }
+            }
+        }
+        for (size_t i = 0; i < n; ++i) {
+            uint32_t f = list ? list[i] : (uint32_t)i;
+            const uint32_t *t = tri + 3 * (size_t)f;
+            raster_triangle(c, c->scr + 3 * (size_t)t[0], c->scr + 3 * (size_t)t[1],
+                            c->scr + 3 * (size_t)t[2], f, cull, pass);
         }
     }
 }
@@ -1408,6 +1473,7 @@ static void ctx_free(ctx *c)
     mdc__free(&c->al, c->puni);
     mdc__free(&c->al, c->rlo);
     mdc__free(&c->al, c->rhi);
+    mdc__free(&c->al, c->tmax);
 }
 
 /* The bands [*b0, *b1] (of `rows` sample rows each, from the viewport's
@@ -1583,6 +1649,7 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
             c->puni = (unsigned char *)mdc__malloc_array(&c->al, pixel_cap, 1);
             c->rlo = (int *)mdc__malloc_array(&c->al, rows, sizeof(int));
             c->rhi = (int *)mdc__malloc_array(&c->al, rows, sizeof(int));
+            c->tmax = (float *)mdc__malloc_array(&c->al, rows, (max_band_w + TILE_W - 1) / TILE_W * sizeof(float));
         }
         if (p->outlines && (p->face_rgb || c->face_color) && c->nf) {
             c->tri_key = (uint32_t *)mdc__malloc_array(&c->al, c->nf, sizeof(uint32_t));
@@ -1591,7 +1658,7 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
         }
         if (!c->z || !c->id || !c->rgba || !c->order || !c->active || !c->band_off ||
             !c->band_next || !c->pkey || !c->pzlo || !c->pzhi || !c->pdone ||
-            !c->puni || !c->rlo || !c->rhi)
+            !c->puni || !c->rlo || !c->rhi || !c->tmax)
             goto oom;
 
         for (uint32_t y = 0; y < p->height; ++y) {
@@ -1648,21 +1715,12 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
                     c->rlo[r] = c->bw;
                     c->rhi[r] = -1;
                 }
-                if (one_band) {
-                    /* one band (most pictures): every triangle, no lists */
-                    for (size_t f = 0; f < c->nf; ++f) {
-                        const uint32_t *t = c->tri + 3 * f;
-                        raster_triangle(c, c->scr + 3 * (size_t)t[0], c->scr + 3 * (size_t)t[1],
-                                        c->scr + 3 * (size_t)t[2], (uint32_t)f, p->cull_backfaces);
-                    }
-                }
                 for (size_t i = c->band_off[b]; i < c->band_off[b + 1] && !one_band; ++i)
                     c->active[na++] = c->order[i];
+                /* one band (most pictures): every triangle, no lists */
+                raster_band(c, one_band ? NULL : c->active, one_band ? c->nf : na);
                 for (size_t i = 0; i < na; ++i) {
                     uint32_t f = c->active[i];
-                    const uint32_t *t = c->tri + 3 * (size_t)f;
-                    raster_triangle(c, c->scr + 3 * (size_t)t[0], c->scr + 3 * (size_t)t[1],
-                                    c->scr + 3 * (size_t)t[2], f, p->cull_backfaces);
                     if (tri_bands(c, &v, f, band_rows, halo, nbands, &b0, &b1) && b1 > b)
                         c->active[keep++] = f;
                 }
