@@ -48,6 +48,13 @@ uint32_t mdc__adler32(uint32_t adler, const void *data, size_t n)
         /* 5552 is the most bytes before b can overflow 32 bits */
         size_t m = n < 5552 ? n : 5552;
         n -= m;
+        /* eight bytes a step: b gains a eight times and each byte as
+         * often as a holds it, the same sums as byte by byte */
+        for (; m >= 8; m -= 8, p += 8) {
+            b += 8 * a + 8u * p[0] + 7u * p[1] + 6u * p[2] + 5u * p[3] + 4u * p[4] + 3u * p[5] +
+                 2u * p[6] + p[7];
+            a += (uint32_t)p[0] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7];
+        }
         while (m--) {
             a += *p++;
             b += a;
@@ -113,6 +120,8 @@ typedef struct deflater {
     size_t nsyms;
     uint32_t lfreq[286], dfreq[30];
     uint8_t len_sym[MAX_MATCH + 1]; /* match length -> length code - 257 */
+    uint8_t dist_sym_lo[256];       /* distance - 1 below 256 -> distance code */
+    uint8_t dist_sym_hi[256];       /* (distance - 1) / 128 from 2 -> distance code */
     huff fixed_l, fixed_d;
 } deflater;
 
@@ -234,7 +243,7 @@ static void build_lengths(const uint32_t *freq, int n, int maxbits, uint8_t *len
     }
 }
 
-static int dist_code(uint32_t dist)
+static int dist_code_search(uint32_t dist)
 {
     int lo = 0, hi = 29;
     while (lo < hi) {
@@ -247,6 +256,15 @@ static int dist_code(uint32_t dist)
     return lo;
 }
 
+/* The distance code of dist (1 to 32768) from two tables: distances to 256
+ * one by one, beyond by 128 (every code from 16 on starts one past a
+ * multiple of 128). */
+static int dist_code(const deflater *d, uint32_t dist)
+{
+    uint32_t x = dist - 1;
+    return x < 256 ? d->dist_sym_lo[x] : d->dist_sym_hi[x >> 7];
+}
+
 static void put_symbols(deflater *d, const huff *lh, const huff *dh)
 {
     for (size_t i = 0; i < d->nsyms && !d->fail; ++i) {
@@ -254,7 +272,7 @@ static void put_symbols(deflater *d, const huff *lh, const huff *dh)
         if (s->dist == 0) {
             put_bits(d, lh->code[s->lit_or_len], lh->len[s->lit_or_len]);
         } else {
-            int lc = d->len_sym[s->lit_or_len], dc = dist_code(s->dist);
+            int lc = d->len_sym[s->lit_or_len], dc = dist_code(d, s->dist);
             put_bits(d, lh->code[257 + lc], lh->len[257 + lc]);
             if (len_extra[lc]) put_bits(d, (uint32_t)(s->lit_or_len - len_base[lc]), len_extra[lc]);
             put_bits(d, dh->code[dc], dh->len[dc]);
@@ -453,7 +471,15 @@ static int match_length(const unsigned char *a, const unsigned char *b, int maxl
         uint64_t x, y;
         memcpy(&x, a + l, 8);
         memcpy(&y, b + l, 8);
-        if (x != y) break;
+        if (x != y) {
+#if defined(__GNUC__) && defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+            /* the first differing byte is the lowest set byte of x ^ y */
+            l += __builtin_ctzll(x ^ y) >> 3;
+            return l < maxlen ? l : maxlen;
+#else
+            break;
+#endif
+        }
         l += 8;
     }
     while (l < maxlen && a[l] == b[l]) ++l;
@@ -518,7 +544,7 @@ static void push_match(deflater *d, int len, uint32_t dist)
     d->syms[d->nsyms].dist = (uint16_t)dist;
     d->nsyms++;
     d->lfreq[257 + d->len_sym[len]]++;
-    d->dfreq[dist_code(dist)]++;
+    d->dfreq[dist_code(d, dist)]++;
 }
 
 static void init_tables(deflater *d)
@@ -529,6 +555,10 @@ static void init_tables(deflater *d)
     }
     /* 258 has its own code (285) although 227 + 31 reaches it too */
     d->len_sym[MAX_MATCH] = 28;
+    for (uint32_t x = 0; x < 256; ++x) {
+        d->dist_sym_lo[x] = (uint8_t)dist_code_search(x + 1);
+        d->dist_sym_hi[x] = (uint8_t)dist_code_search((x << 7) + 1);
+    }
     memset(&d->fixed_l, 0, sizeof d->fixed_l);
     memset(&d->fixed_d, 0, sizeof d->fixed_d);
     for (int i = 0; i < 288; ++i)
