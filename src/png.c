@@ -73,7 +73,7 @@ uint32_t mdc__adler32(uint32_t adler, const void *data, size_t n)
 #define HSIZE (1u << HBITS)
 #define MIN_MATCH 3
 #define MAX_MATCH 258
-#define BLOCK_SYMBOLS 49152u
+#define BLOCK_SYMBOLS 16384u
 #define STORED_MAX 65535u
 
 static const uint16_t len_base[29] = {3,  4,  5,  6,  7,  8,  9,  10, 11,  13,

@@ -1153,9 +1153,8 @@ static void pixel_stats(ctx *c, int sy0, int sy1)
  * samples an outline test reaches (rs, rb <= k) lie in those pixels. At
  * the edges of the viewport the answer is no, and the samples are tested
  * one by one. */
-static int pixel_interior(const ctx *c, const view *v, int px, int r, double jump)
+static int pixel_interior(const ctx *c, const view *v, int px, int r, int pw, double jump)
 {
-    int pw = c->bw / c->k;
     uint32_t key = c->pkey[(size_t)r * (size_t)pw + (size_t)px];
     float hi = -FLT_MAX;
     if (key == NO_KEY || key == MIXED_KEY) return 0;
@@ -1219,7 +1218,7 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1, unsigned char *p
         int pa, pb;
         pixel_reach(c, by, &pa, &pb);
         unsigned char *out = pixels + (size_t)(sy / k) * stride + 4 * (size_t)(c->bx0 / k);
-        for (int bx = 0; bx < c->bw; bx += k) {
+        for (int bx = 0, px = 0; bx < c->bw; bx += k, ++px) {
             /* the distinct triangles of this pixel's samples */
             uint32_t gid[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
             double gx[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE], gy[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
@@ -1229,14 +1228,14 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1, unsigned char *p
             const uint32_t *ids = c->id + (size_t)by * bw + (size_t)bx;
             uint32_t t0 = ids[0];
             int ng = 0, uniform = 1, interior;
-            if (direct && (bx / k < pa || bx / k > pb)) {
+            if (direct && (px < pa || px > pb)) {
                 /* no span reached these samples: the output already
                  * holds the background */
-                done[bx / k] = 1;
+                done[px] = 1;
                 continue;
             }
             if (outlines) {
-                uniform = puni[bx / k];
+                uniform = puni[px];
             } else {
                 for (int j = 0; j < k && uniform; ++j)
                     for (int i = 0; i < k; ++i)
@@ -1245,17 +1244,17 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1, unsigned char *p
                             break;
                         }
             }
-            done[bx / k] = 0;
+            done[px] = 0;
             if (uniform && t0 == NONE_ID && direct) {
                 /* the output already holds the background */
-                done[bx / k] = 1;
+                done[px] = 1;
                 continue;
             }
-            interior = !outlines || pixel_interior(c, v, bx / k, prow + 1, jump);
+            interior = !outlines || pixel_interior(c, v, px, prow + 1, pw, jump);
             if (uniform && t0 != NONE_ID && interior && direct) {
                 shade_at(c, v, cached_triangle(c, v, cache, t0), c->bx0 + bx + 0.5 * k, sy + 0.5 * k,
-                         out + 4 * (size_t)(bx / k));
-                done[bx / k] = 1;
+                         out + 4 * (size_t)(px));
+                done[px] = 1;
                 continue;
             }
             if (uniform) {
@@ -1410,16 +1409,19 @@ static void draw_lines(ctx *c, const view *v)
 static void downsample(const ctx *c, int sy0, int sy1, unsigned char *pixels, size_t stride)
 {
     int k = c->k, kk = k * k;
+    size_t ox = (size_t)(c->bx0 / k);
     for (int sy = sy0; sy < sy1; sy += k) {
         unsigned char *row = pixels + (size_t)(sy / k) * stride;
         const unsigned char *done = c->pdone + (size_t)((sy - sy0) / k) * (size_t)(c->bw / k);
-        for (int sx = c->bx0; sx < c->bx0 + c->bw; sx += k) {
+        /* px counts the pixels (the viewport starts at a multiple of k):
+         * no division per pixel */
+        for (int sx = c->bx0, px = 0; sx < c->bx0 + c->bw; sx += k, ++px) {
             unsigned sum[4] = {0, 0, 0, 0};
-            unsigned char *o = row + 4 * (size_t)(sx / k);
+            unsigned char *o = row + 4 * (ox + (size_t)px);
             const unsigned char *s0 =
                 c->rgba + 4 * ((size_t)(sy - c->by0) * (size_t)c->bw + (size_t)(sx - c->bx0));
             int same = 1;
-            if (done[(sx - c->bx0) / k]) continue;
+            if (done[px]) continue;
             /* k * k equal samples average to themselves: copy them (a
              * transparent one keeps the background's colour, as below) */
             for (int j = 0; j < k && same; ++j)
