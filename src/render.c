@@ -28,6 +28,7 @@
 #define BAND_SAMPLES ((size_t)1 << 20)
 #define MAX_VIEWS 16u
 #define MAX_SUPERSAMPLE 8u
+#define TILE_W 32 /* samples of a band row per tile of raster_band() */
 #define MAX_LINE_WIDTH 256.0
 /* recolouring draws on at least this many palette entries */
 #define PALETTE_MIN 12u
@@ -436,6 +437,12 @@ typedef struct ctx {
     uint32_t *pkey;            /* per pixel of a band and a row above and below it: */
     float *pzlo, *pzhi;        /* see pixel_stats() */
     unsigned char *pdone;      /* per pixel of a band: already in the output */
+    unsigned char *puni;       /* per pixel, as pkey: its k * k samples hold one id */
+    int *rlo, *rhi;            /* per sample row of the band: the first and last
+                                * column (from bx0) a triangle's span reached */
+    float *tmax;               /* per TILE_W samples of a band row: their farthest
+                                * depth once the front faces are drawn */
+    int tiles;                 /* tiles per band row */
     float *z;
     uint32_t *id;
     unsigned char *rgba;       /* 4 per sample */
@@ -651,7 +658,7 @@ static void span_limit(double g, double inv_g, double w0, double ax, double *lo,
  * nearer than what is there; of two equal depths the lower id wins, so
  * that the result does not depend on the order triangles come in. */
 static void raster_triangle(ctx *c, const double *a, const double *b, const double *d,
-                            uint32_t id, int cull)
+                            uint32_t id, int cull, int pass)
 {
     double area, inv, ax, ay, bx, by, dx, dy;
     int x0, x1, y0, y1, xs, xe;
@@ -663,6 +670,8 @@ static void raster_triangle(ctx *c, const double *a, const double *b, const doub
     /* y points down, so a triangle counter-clockwise toward the eye has a
      * negative area here */
     if (cull && area > 0.0) return;
+    /* front faces in pass 0, back faces in pass 1 (see raster_band) */
+    if ((area > 0.0) != (pass == 1)) return;
     if (!clamp_span(min3(ax, bx, dx), max3(ax, bx, dx), c->bx0, c->bx0 + c->bw, &x0, &x1))
         return;
     if (!clamp_span(min3(ay, by, dy), max3(ay, by, dy), c->by0, c->by0 + c->bh, &y0, &y1))
@@ -696,9 +705,27 @@ static void raster_triangle(ctx *c, const double *a, const double *b, const doub
         if ((double)xs < lo) ++xs;
         xe = (int)hi;
         if (xs > xe) continue;
+        if (xs - c->bx0 < c->rlo[y - c->by0]) c->rlo[y - c->by0] = xs - c->bx0;
+        if (xe - c->bx0 > c->rhi[y - c->by0]) c->rhi[y - c->by0] = xe - c->bx0;
         px = xs + 0.5 - ax;
         wb = e1x * px + wb0;
         wd = e2x * px + wd0;
+        if (pass == 1) {
+            /* The depth is affine along the row: its least over the span
+             * is at an end. Where it is (with a margin far above the
+             * rounding of the steps and of float) beyond the farthest
+             * depth of every tile the span meets, no sample can pass the
+             * depth test, and the row is skipped. */
+            double pe = xe + 0.5 - ax;
+            double z0 = za + wb * dzb + wd * dzd;
+            double z1 = za + (e1x * pe + wb0) * dzb + (e2x * pe + wd0) * dzd;
+            double zl = z0 < z1 ? z0 : z1;
+            double lim = zl - 1e-5 * (fabs(zl) + fabs(dzb) + fabs(dzd));
+            const float *tm = c->tmax + (size_t)(y - c->by0) * (size_t)c->tiles;
+            int t0 = (xs - c->bx0) / TILE_W, t1 = (xe - c->bx0) / TILE_W, hidden = 1;
+            for (int t = t0; t <= t1 && hidden; ++t) hidden = (double)tm[t] < lim;
+            if (hidden) continue;
+        }
         for (int i = xs - c->bx0, iend = xe - c->bx0; i <= iend; ++i, wb += e1x, wd += e2x) {
             /* a small negative slack closes hairline cracks between
              * neighbours without visibly growing triangles */
@@ -709,6 +736,49 @@ static void raster_triangle(ctx *c, const double *a, const double *b, const doub
                     irow[i] = id;
                 }
             }
+        }
+    }
+}
+
+/* Draws triangles list[0..n) (0..n without a list) into the band: the
+ * front faces, then the farthest depth of each tile, then the back faces,
+ * whose rows behind every tile they meet are skipped (on a closed mesh,
+ * nearly all of them). The depth test's order does not matter (equal
+ * depths go to the lower id), so the band is the same as drawn in any
+ * order. */
+static void raster_band(ctx *c, const uint32_t *list, size_t n)
+{
+    const uint32_t *tri = c->tri;
+    int cull = c->p->cull_backfaces;
+    c->tiles = (c->bw + TILE_W - 1) / TILE_W;
+    for (int pass = 0; pass < (cull ? 1 : 2); ++pass) {
+        if (pass == 1) {
+            for (int r = 0; r < c->bh; ++r) {
+                const float *z = c->z + (size_t)r * (size_t)c->bw;
+                float *tm = c->tmax + (size_t)r * (size_t)c->tiles;
+                for (int t = 0; t < c->tiles; ++t) {
+                    int x0 = t * TILE_W, x1 = x0 + TILE_W < c->bw ? x0 + TILE_W : c->bw, x;
+                    float m[8], mm = -FLT_MAX;
+                    if (x1 <= c->rlo[r] || x0 > c->rhi[r]) {
+                        tm[t] = FLT_MAX; /* no span reached it: all FLT_MAX */
+                        continue;
+                    }
+                    /* eight running maxima side by side, which the
+                     * compiler keeps in vector registers */
+                    for (int j = 0; j < 8; ++j) m[j] = -FLT_MAX;
+                    for (x = x0; x + 8 <= x1; x += 8)
+                        for (int j = 0; j < 8; ++j) m[j] = z[x + j] > m[j] ? z[x + j] : m[j];
+                    for (; x < x1; ++x) mm = z[x] > mm ? z[x] : mm;
+                    for (int j = 0; j < 8; ++j) mm = m[j] > mm ? m[j] : mm;
+                    tm[t] = mm;
+                }
+            }
+        }
+        for (size_t i = 0; i < n; ++i) {
+            uint32_t f = list ? list[i] : (uint32_t)i;
+            const uint32_t *t = tri + 3 * (size_t)f;
+            raster_triangle(c, c->scr + 3 * (size_t)t[0], c->scr + 3 * (size_t)t[1],
+                            c->scr + 3 * (size_t)t[2], f, cull, pass);
         }
     }
 }
@@ -985,23 +1055,76 @@ static int on_outline(const ctx *c, const view *v, int bx, int by, int rs, int r
  * MIXED_KEY when they differ; 0 for all without face colours) and the
  * least and largest depth keys of its samples. Row r of the arrays is the
  * pixel row starting at sample row sy0 + (r - 1) k. */
+/* The pixels [*a, *b] of the pixel row whose samples start at band row by
+ * (inside the band) that some triangle's span reached; the others hold
+ * the background only. */
+static void pixel_reach(const ctx *c, int by, int *a, int *b)
+{
+    int lo = c->bw, hi = -1;
+    for (int j = 0; j < c->k; ++j) {
+        lo = c->rlo[by + j] < lo ? c->rlo[by + j] : lo;
+        hi = c->rhi[by + j] > hi ? c->rhi[by + j] : hi;
+    }
+    *a = lo / c->k;
+    *b = hi < 0 ? -1 : hi / c->k;
+}
+
+/* Also the flag `puni`: whether the pixel's k * k samples hold one id. */
 static void pixel_stats(ctx *c, int sy0, int sy1)
 {
     int k = c->k, pw = c->bw / k, nrows = (sy1 - sy0) / k + 2;
+    size_t bw = (size_t)c->bw;
     for (int r = 0; r < nrows; ++r) {
-        int sy = sy0 + (r - 1) * k;
+        int sy = sy0 + (r - 1) * k, pa, pb;
         uint32_t *key = c->pkey + (size_t)r * (size_t)pw;
         float *zlo = c->pzlo + (size_t)r * (size_t)pw, *zhi = c->pzhi + (size_t)r * (size_t)pw;
+        unsigned char *uni = c->puni + (size_t)r * (size_t)pw;
         if (sy < c->by0 || sy + k > c->by0 + c->bh) {
             for (int px = 0; px < pw; ++px) key[px] = NO_KEY;
             continue;
         }
+        pixel_reach(c, sy - c->by0, &pa, &pb);
         for (int px = 0; px < pw; ++px) {
-            const uint32_t *ids = c->id + (size_t)(sy - c->by0) * (size_t)c->bw + (size_t)px * (size_t)k;
+            const uint32_t *ids = c->id + (size_t)(sy - c->by0) * bw + (size_t)px * (size_t)k;
             const float *zs = c->z + (ids - c->id);
-            uint32_t kk0 = 0;
+            uint32_t kk0 = 0, t0 = ids[0];
             float lo = FLT_MAX, hi = -FLT_MAX;
-            int bg = 0, mixed = 0;
+            int bg = 0, mixed = 0, same = 1;
+            if (px < pa || px > pb) {
+                /* no span reached these samples: all background */
+                key[px] = NO_KEY;
+                zlo[px] = FLT_MAX;
+                zhi[px] = -FLT_MAX;
+                uni[px] = 1;
+                continue;
+            }
+            if (k == 3) {
+                /* the examples' supersampling, unrolled */
+                const uint32_t *r1 = ids + bw, *r2 = ids + 2 * bw;
+                same = (ids[1] == t0) & (ids[2] == t0) & (r1[0] == t0) & (r1[1] == t0) &
+                       (r1[2] == t0) & (r2[0] == t0) & (r2[1] == t0) & (r2[2] == t0);
+            } else {
+                for (int j = 0; j < k; ++j)
+                    for (int i = 0; i < k; ++i) same &= ids[(size_t)j * bw + (size_t)i] == t0;
+            }
+            uni[px] = (unsigned char)same;
+            if (same) {
+                /* what the loop below gives for k * k samples of t0 */
+                if (t0 == NONE_ID) {
+                    key[px] = NO_KEY;
+                } else {
+                    for (int j = 0; j < k; ++j)
+                        for (int i = 0; i < k; ++i) {
+                            float z = zs[(size_t)j * bw + (size_t)i];
+                            lo = z < lo ? z : lo;
+                            hi = z > hi ? z : hi;
+                        }
+                    key[px] = c->tri_key ? c->tri_key[t0] : 0;
+                }
+                zlo[px] = lo;
+                zhi[px] = hi;
+                continue;
+            }
             for (int j = 0; j < k; ++j)
                 for (int i = 0; i < k; ++i) {
                     size_t o = (size_t)j * (size_t)c->bw + (size_t)i;
@@ -1030,9 +1153,8 @@ static void pixel_stats(ctx *c, int sy0, int sy1)
  * samples an outline test reaches (rs, rb <= k) lie in those pixels. At
  * the edges of the viewport the answer is no, and the samples are tested
  * one by one. */
-static int pixel_interior(const ctx *c, const view *v, int px, int r, double jump)
+static int pixel_interior(const ctx *c, const view *v, int px, int r, int pw, double jump)
 {
-    int pw = c->bw / c->k;
     uint32_t key = c->pkey[(size_t)r * (size_t)pw + (size_t)px];
     float hi = -FLT_MAX;
     if (key == NO_KEY || key == MIXED_KEY) return 0;
@@ -1092,8 +1214,11 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1, unsigned char *p
     for (int sy = sy0; sy < sy1; sy += k) {
         int by = sy - c->by0, prow = (sy - sy0) / k;
         unsigned char *done = c->pdone + (size_t)prow * (size_t)pw;
+        const unsigned char *puni = c->puni + (size_t)(prow + 1) * (size_t)pw;
+        int pa, pb;
+        pixel_reach(c, by, &pa, &pb);
         unsigned char *out = pixels + (size_t)(sy / k) * stride + 4 * (size_t)(c->bx0 / k);
-        for (int bx = 0; bx < c->bw; bx += k) {
+        for (int bx = 0, px = 0; bx < c->bw; bx += k, ++px) {
             /* the distinct triangles of this pixel's samples */
             uint32_t gid[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
             double gx[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE], gy[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
@@ -1103,23 +1228,33 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1, unsigned char *p
             const uint32_t *ids = c->id + (size_t)by * bw + (size_t)bx;
             uint32_t t0 = ids[0];
             int ng = 0, uniform = 1, interior;
-            for (int j = 0; j < k && uniform; ++j)
-                for (int i = 0; i < k; ++i)
-                    if (ids[(size_t)j * bw + (size_t)i] != t0) {
-                        uniform = 0;
-                        break;
-                    }
-            done[bx / k] = 0;
-            if (uniform && t0 == NONE_ID && direct) {
-                /* the output already holds the background */
-                done[bx / k] = 1;
+            if (direct && (px < pa || px > pb)) {
+                /* no span reached these samples: the output already
+                 * holds the background */
+                done[px] = 1;
                 continue;
             }
-            interior = !outlines || pixel_interior(c, v, bx / k, prow + 1, jump);
+            if (outlines) {
+                uniform = puni[px];
+            } else {
+                for (int j = 0; j < k && uniform; ++j)
+                    for (int i = 0; i < k; ++i)
+                        if (ids[(size_t)j * bw + (size_t)i] != t0) {
+                            uniform = 0;
+                            break;
+                        }
+            }
+            done[px] = 0;
+            if (uniform && t0 == NONE_ID && direct) {
+                /* the output already holds the background */
+                done[px] = 1;
+                continue;
+            }
+            interior = !outlines || pixel_interior(c, v, px, prow + 1, pw, jump);
             if (uniform && t0 != NONE_ID && interior && direct) {
                 shade_at(c, v, cached_triangle(c, v, cache, t0), c->bx0 + bx + 0.5 * k, sy + 0.5 * k,
-                         out + 4 * (size_t)(bx / k));
-                done[bx / k] = 1;
+                         out + 4 * (size_t)(px));
+                done[px] = 1;
                 continue;
             }
             if (uniform) {
@@ -1274,16 +1409,19 @@ static void draw_lines(ctx *c, const view *v)
 static void downsample(const ctx *c, int sy0, int sy1, unsigned char *pixels, size_t stride)
 {
     int k = c->k, kk = k * k;
+    size_t ox = (size_t)(c->bx0 / k);
     for (int sy = sy0; sy < sy1; sy += k) {
         unsigned char *row = pixels + (size_t)(sy / k) * stride;
         const unsigned char *done = c->pdone + (size_t)((sy - sy0) / k) * (size_t)(c->bw / k);
-        for (int sx = c->bx0; sx < c->bx0 + c->bw; sx += k) {
+        /* px counts the pixels (the viewport starts at a multiple of k):
+         * no division per pixel */
+        for (int sx = c->bx0, px = 0; sx < c->bx0 + c->bw; sx += k, ++px) {
             unsigned sum[4] = {0, 0, 0, 0};
-            unsigned char *o = row + 4 * (size_t)(sx / k);
+            unsigned char *o = row + 4 * (ox + (size_t)px);
             const unsigned char *s0 =
                 c->rgba + 4 * ((size_t)(sy - c->by0) * (size_t)c->bw + (size_t)(sx - c->bx0));
             int same = 1;
-            if (done[(sx - c->bx0) / k]) continue;
+            if (done[px]) continue;
             /* k * k equal samples average to themselves: copy them (a
              * transparent one keeps the background's colour, as below) */
             for (int j = 0; j < k && same; ++j)
@@ -1334,6 +1472,10 @@ static void ctx_free(ctx *c)
     mdc__free(&c->al, c->pzlo);
     mdc__free(&c->al, c->pzhi);
     mdc__free(&c->al, c->pdone);
+    mdc__free(&c->al, c->puni);
+    mdc__free(&c->al, c->rlo);
+    mdc__free(&c->al, c->rhi);
+    mdc__free(&c->al, c->tmax);
 }
 
 /* The bands [*b0, *b1] (of `rows` sample rows each, from the viewport's
@@ -1506,6 +1648,10 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
             c->pzlo = (float *)mdc__malloc_array(&c->al, pixel_cap, sizeof(float));
             c->pzhi = (float *)mdc__malloc_array(&c->al, pixel_cap, sizeof(float));
             c->pdone = (unsigned char *)mdc__malloc_array(&c->al, pixel_cap, 1);
+            c->puni = (unsigned char *)mdc__malloc_array(&c->al, pixel_cap, 1);
+            c->rlo = (int *)mdc__malloc_array(&c->al, rows, sizeof(int));
+            c->rhi = (int *)mdc__malloc_array(&c->al, rows, sizeof(int));
+            c->tmax = (float *)mdc__malloc_array(&c->al, rows, (max_band_w + TILE_W - 1) / TILE_W * sizeof(float));
         }
         if (p->outlines && (p->face_rgb || c->face_color) && c->nf) {
             c->tri_key = (uint32_t *)mdc__malloc_array(&c->al, c->nf, sizeof(uint32_t));
@@ -1513,7 +1659,8 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
             for (size_t f = 0; f < c->nf; ++f) c->tri_key[f] = color_key(c, (uint32_t)f);
         }
         if (!c->z || !c->id || !c->rgba || !c->order || !c->active || !c->band_off ||
-            !c->band_next || !c->pkey || !c->pzlo || !c->pzhi || !c->pdone)
+            !c->band_next || !c->pkey || !c->pzlo || !c->pzhi || !c->pdone ||
+            !c->puni || !c->rlo || !c->rhi || !c->tmax)
             goto oom;
 
         for (uint32_t y = 0; y < p->height; ++y) {
@@ -1566,21 +1713,16 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
                     c->z[i] = FLT_MAX;
                     c->id[i] = NONE_ID;
                 }
-                if (one_band) {
-                    /* one band (most pictures): every triangle, no lists */
-                    for (size_t f = 0; f < c->nf; ++f) {
-                        const uint32_t *t = c->tri + 3 * f;
-                        raster_triangle(c, c->scr + 3 * (size_t)t[0], c->scr + 3 * (size_t)t[1],
-                                        c->scr + 3 * (size_t)t[2], (uint32_t)f, p->cull_backfaces);
-                    }
+                for (int r = 0; r < c->bh; ++r) {
+                    c->rlo[r] = c->bw;
+                    c->rhi[r] = -1;
                 }
                 for (size_t i = c->band_off[b]; i < c->band_off[b + 1] && !one_band; ++i)
                     c->active[na++] = c->order[i];
+                /* one band (most pictures): every triangle, no lists */
+                raster_band(c, one_band ? NULL : c->active, one_band ? c->nf : na);
                 for (size_t i = 0; i < na; ++i) {
                     uint32_t f = c->active[i];
-                    const uint32_t *t = c->tri + 3 * (size_t)f;
-                    raster_triangle(c, c->scr + 3 * (size_t)t[0], c->scr + 3 * (size_t)t[1],
-                                    c->scr + 3 * (size_t)t[2], f, p->cull_backfaces);
                     if (tri_bands(c, &v, f, band_rows, halo, nbands, &b0, &b1) && b1 > b)
                         c->active[keep++] = f;
                 }
