@@ -43,6 +43,9 @@
 #define MAX_VISIT 1024
 /* the shortest crease curve whose ends are bridged, in reference spacings */
 #define MIN_CURVE 1.0
+/* all bridging searches together settle at most this many vertices per
+ * mesh vertex (a noisy scan has an end at every other vertex) */
+#define BUDGET 4
 /* the longest bridge, in reference spacings (fold_angle) */
 #define RCAP 4.0
 
@@ -126,6 +129,7 @@ typedef struct bridge_state {
     uint32_t *cdeg;      /* crease edges at each vertex */
     uint32_t *curve;     /* union-find over vertices through crease edges */
     const double *unit;  /* per part: the unit of distances (qdist) */
+    uint32_t *elen;      /* per edge: its length in units */
     const uint32_t *vpart; /* per vertex: its part */
     uint32_t *curve_len; /* per curve root */
     uint32_t *dist;      /* Dijkstra distance, valid where stamp == run */
@@ -164,7 +168,7 @@ static int on_border(const bridge_state *b, uint32_t v, uint32_t c)
 
 /* Distances along the crease curve from endpoint v, up to `limit` and
  * MAX_VISIT vertices (a vertex not reached counts as far along the curve). */
-static void curve_distances(bridge_state *b, uint32_t v, uint32_t limit)
+static size_t curve_distances(bridge_state *b, uint32_t v, uint32_t limit)
 {
     const mdc_mesh *m = b->m;
     size_t qh = 0, qt = 0;
@@ -181,7 +185,7 @@ static void curve_distances(bridge_state *b, uint32_t v, uint32_t limit)
                 y = m->edge_v[2 * (size_t)e] == x ? m->edge_v[2 * (size_t)e + 1]
                     : m->edge_v[2 * (size_t)e + 1] == x ? m->edge_v[2 * (size_t)e] : NONE;
                 if (y == NONE) continue;
-                nd = b->cd[x] + qdist(b->q, b->unit, b->vpart, x, y);
+                nd = b->cd[x] + b->elen[e];
                 if (nd > limit) continue;
                 if (b->cstamp[y] == b->run && b->cd[y] <= nd) continue;
                 if (b->cstamp[y] != b->run && qt < m->nv) b->queue[qt++] = y;
@@ -190,17 +194,18 @@ static void curve_distances(bridge_state *b, uint32_t v, uint32_t limit)
             }
         }
     }
+    return qh;
 }
 
 /* Bridges the open end v of a crease curve of component c; marks the path's
  * edges as crease edges. max_visit bounds the search. */
-static void bridge_end(bridge_state *b, uint32_t v, uint32_t c, uint32_t radius, size_t max_visit)
+static size_t bridge_end(bridge_state *b, uint32_t v, uint32_t c, uint32_t radius, size_t max_visit)
 {
     const mdc_mesh *m = b->m;
     uint32_t own = mdc__uf_find(b->curve, v), target = NONE;
     size_t visited = 0;
     ++b->run;
-    curve_distances(b, v, 3 * radius);
+    visited = curve_distances(b, v, 3 * radius);
     b->stamp[v] = b->run;
     b->dist[v] = 0;
     b->pred[v] = NONE;
@@ -222,7 +227,7 @@ static void bridge_end(bridge_state *b, uint32_t v, uint32_t c, uint32_t radius,
                 break;
             }
         }
-        if (++visited > max_visit) break;
+        if (++visited > 2 * max_visit) break;
         for (uint32_t i = m->vert_face_off[x]; i < m->vert_face_off[x + 1]; ++i) {
             uint32_t f = m->vert_face[i];
             if (b->tri_comp[f] != c) continue;
@@ -231,7 +236,7 @@ static void bridge_end(bridge_state *b, uint32_t v, uint32_t c, uint32_t radius,
                 y = m->edge_v[2 * (size_t)e] == x ? m->edge_v[2 * (size_t)e + 1]
                     : m->edge_v[2 * (size_t)e + 1] == x ? m->edge_v[2 * (size_t)e] : NONE;
                 if (y == NONE) continue;
-                nd = dx + qdist(b->q, b->unit, b->vpart, x, y);
+                nd = dx + b->elen[e];
                 if (nd > radius) continue;
                 if (b->stamp[y] == b->run) {
                     if (b->dist[y] <= nd) continue;
@@ -248,13 +253,20 @@ static void bridge_end(bridge_state *b, uint32_t v, uint32_t c, uint32_t radius,
         }
     }
     while (b->heap.size > 0) (void)mdc__heap_pop(&b->heap, NULL);
-    if (target == NONE) return;
+    if (target == NONE) return visited;
     for (uint32_t x = target; x != v;) {
         uint32_t e = b->pred[x];
         if (e == NONE) break;
         b->crease[e] = 1;
         x = m->edge_v[2 * (size_t)e] == x ? m->edge_v[2 * (size_t)e + 1] : m->edge_v[2 * (size_t)e];
     }
+    return visited;
+}
+
+static int u64_cmp(const void *x, const void *y)
+{
+    uint64_t a = *(const uint64_t *)x, b = *(const uint64_t *)y;
+    return a < b ? -1 : a > b;
 }
 
 /* Bridges every open end of the crease curves (see the top of the file). */
@@ -263,8 +275,8 @@ static int bridge_all(const mdc__alloc *al, const mdc_mesh *m, const double *q, 
 {
     const size_t nv = m->nv;
     bridge_state b;
-    uint32_t *ends = NULL;
-    size_t nends = 0;
+    uint64_t *ends = NULL; /* (longest curve first, vertex) */
+    size_t nends = 0, budget = BUDGET * nv;
     int ok = 0;
     memset(&b, 0, sizeof b);
     b.m = m;
@@ -282,10 +294,13 @@ static int bridge_all(const mdc__alloc *al, const mdc_mesh *m, const double *q, 
     b.cd = (uint32_t *)mdc__malloc_array(al, nv, sizeof(uint32_t));
     b.cstamp = (uint32_t *)mdc__calloc_array(al, nv, sizeof(uint32_t));
     b.queue = (uint32_t *)mdc__malloc_array(al, nv, sizeof(uint32_t));
-    ends = (uint32_t *)mdc__malloc_array(al, nv, sizeof(uint32_t));
+    b.elen = (uint32_t *)mdc__malloc_array(al, m->ne ? m->ne : 1, sizeof(uint32_t));
+    ends = (uint64_t *)mdc__malloc_array(al, nv, sizeof(uint64_t));
     if (!b.cdeg || !b.curve || !b.curve_len || !b.dist || !b.pred || !b.stamp || !b.cd || !b.cstamp ||
-        !b.queue || !ends || !mdc__heap_init(al, &b.heap, nv))
+        !b.queue || !b.elen || !ends || !mdc__heap_init(al, &b.heap, nv))
         goto done;
+    for (size_t e = 0; e < m->ne; ++e)
+        b.elen[e] = qdist(q, unit, vpart, m->edge_v[2 * e], m->edge_v[2 * e + 1]);
     for (size_t v = 0; v < nv; ++v) b.curve[v] = (uint32_t)v;
     for (size_t e = 0; e < m->ne; ++e) {
         uint32_t a, c, ra, rc;
@@ -305,16 +320,27 @@ static int bridge_all(const mdc__alloc *al, const mdc_mesh *m, const double *q, 
             b.curve[rc] = ra;
             b.curve_len[ra] += b.curve_len[rc];
         }
-        b.curve_len[ra] += qdist(q, unit, vpart, a, c);
+        b.curve_len[ra] += b.elen[e];
     }
-    for (size_t v = 0; v < nv; ++v)
-        if (b.cdeg[v] == 1) ends[nends++] = (uint32_t)v;
+    /* the open ends of curves of at least MIN_CURVE spacings (a shorter one
+     * is a dent, or noise), longest curve first, then by vertex: where a
+     * noisy mesh has more ends than the search budget allows, the longest
+     * creases are the ones bridged */
+    for (size_t v = 0; v < nv; ++v) {
+        uint32_t len;
+        if (b.cdeg[v] != 1) continue;
+        len = b.curve_len[mdc__uf_find(b.curve, (uint32_t)v)];
+        if (len < (uint32_t)(MIN_CURVE * 64.0)) continue;
+        ends[nends++] = ((uint64_t)(UINT32_MAX - len) << 32) | (uint64_t)v;
+    }
+    if (nends) qsort(ends, nends, sizeof *ends, u64_cmp);
     /* the ends are listed first, then bridged: a bridge made earlier must
      * not make later ends look closed */
-    for (size_t i = 0; i < nends; ++i) {
-        uint32_t v = ends[i], c = NONE;
+    for (size_t i = 0; i < nends && budget > 0; ++i) {
+        uint32_t v = (uint32_t)(ends[i] & UINT32_MAX), c = NONE;
         double radius = ratio * (double)b.curve_len[mdc__uf_find(b.curve, v)];
         double cap = RCAP * 64.0; /* in units: RCAP reference spacings */
+        size_t used;
         for (uint32_t j = m->vert_face_off[v]; j < m->vert_face_off[v + 1]; ++j) {
             uint32_t f = m->vert_face[j];
             for (int k = 0; k < 3; ++k)
@@ -322,9 +348,8 @@ static int bridge_all(const mdc__alloc *al, const mdc_mesh *m, const double *q, 
         }
         if (c == NONE) continue;
         if (cap < radius) radius = cap;
-        /* a curve shorter than MIN_CURVE spacings is a dent, or noise */
-        if (b.curve_len[mdc__uf_find(b.curve, v)] < (uint32_t)(MIN_CURVE * 64.0)) continue;
-        bridge_end(&b, v, c, radius < 1e6 ? (uint32_t)radius : 1000000u, MAX_VISIT);
+        used = bridge_end(&b, v, c, radius < 1e6 ? (uint32_t)radius : 1000000u, MAX_VISIT);
+        budget = used < budget ? budget - used : 0;
     }
     ok = 1;
 done:
@@ -338,6 +363,7 @@ done:
     mdc__free(al, b.cd);
     mdc__free(al, b.cstamp);
     mdc__free(al, b.queue);
+    mdc__free(al, b.elen);
     mdc__free(al, ends);
     return ok;
 }

@@ -69,5 +69,5 @@ set_tests_properties(quality_li2001_psb quality_li2001_shapes PROPERTIES TIMEOUT
 set(_mdc_psb_train "${MDC_SHARED_DIR}/data/psb")
 add_test(NAME quality_psb_training
   COMMAND quality --decomposer li2001 --no-shapes --psb-dir "${_mdc_psb_dir}" --psb-dir "${_mdc_psb_train}"
-          --skip-without-psb --psb-ri-mean 0:0.1396 --max-category-ri 0.30)
+          --skip-without-psb --psb-ri-mean 0:0.1384 --max-category-ri 0.30)
 set_tests_properties(quality_psb_training PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
