@@ -38,6 +38,11 @@ done; done; done; done
 for rep in 4 5 6; do for d in sparse normal dense; do for top in topdown components; do
   $B $M bunny_loop1_K14_$d.scn --bv obb --top $top --mode all --steps 300 > runs/all_${d}_obb_${top}_$rep.log 2>&1
 done; done; done
+# all contacts over the 5000 steps, top-down OBB, once (about 8 minutes)
+for d in sparse normal dense; do
+  $B $M bunny_loop1_K14_$d.scn --bv obb --top topdown --mode all --pairs runs/pairs_full_all_$d.txt > runs/full_all_$d.log 2>&1
+  cmp -s runs/pairs_full_all_$d.txt ref_$d.txt && echo "$d obb topdown all (5000 steps): pair log identical" || echo "$d all: pair log DIFFERS"
+done
 # builds
 for bv in obb kdop18 aabb; do for top in topdown components; do
   $B $M bunny_loop1_K14_sparse.scn --bv $bv --top $top --mode first --steps 1 --build-reps 21 > runs/build_${bv}_${top}.log 2>&1
