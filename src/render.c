@@ -1215,10 +1215,17 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1, unsigned char *p
         int by = sy - c->by0, prow = (sy - sy0) / k;
         unsigned char *done = c->pdone + (size_t)prow * (size_t)pw;
         const unsigned char *puni = c->puni + (size_t)(prow + 1) * (size_t)pw;
-        int pa, pb;
-        pixel_reach(c, by, &pa, &pb);
+        int pa, pb, px0 = 0, px1 = pw - 1;
         unsigned char *out = pixels + (size_t)(sy / k) * stride + 4 * (size_t)(c->bx0 / k);
-        for (int bx = 0, px = 0; bx < c->bw; bx += k, ++px) {
+        pixel_reach(c, by, &pa, &pb);
+        if (direct) {
+            /* no span reached the pixels outside [pa, pb]: the output
+             * already holds the background there */
+            memset(done, 1, (size_t)pw);
+            px0 = pa;
+            px1 = pb < pw - 1 ? pb : pw - 1;
+        }
+        for (int px = px0, bx = px0 * k; px <= px1; ++px, bx += k) {
             /* the distinct triangles of this pixel's samples */
             uint32_t gid[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
             double gx[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE], gy[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
@@ -1228,12 +1235,6 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1, unsigned char *p
             const uint32_t *ids = c->id + (size_t)by * bw + (size_t)bx;
             uint32_t t0 = ids[0];
             int ng = 0, uniform = 1, interior;
-            if (direct && (px < pa || px > pb)) {
-                /* no span reached these samples: the output already
-                 * holds the background */
-                done[px] = 1;
-                continue;
-            }
             if (outlines) {
                 uniform = puni[px];
             } else {
@@ -1415,7 +1416,13 @@ static void downsample(const ctx *c, int sy0, int sy1, unsigned char *pixels, si
         const unsigned char *done = c->pdone + (size_t)((sy - sy0) / k) * (size_t)(c->bw / k);
         /* px counts the pixels (the viewport starts at a multiple of k):
          * no division per pixel */
-        for (int sx = c->bx0, px = 0; sx < c->bx0 + c->bw; sx += k, ++px) {
+        int pa = 0, pb = c->bw / k - 1;
+        if (!c->p->wireframe && !c->p->line_segment_count) {
+            /* shade_band() wrote the pixels outside [pa, pb] */
+            pixel_reach(c, sy - c->by0, &pa, &pb);
+            pb = pb < c->bw / k - 1 ? pb : c->bw / k - 1;
+        }
+        for (int px = pa, sx = c->bx0 + pa * k; px <= pb; sx += k, ++px) {
             unsigned sum[4] = {0, 0, 0, 0};
             unsigned char *o = row + 4 * (ox + (size_t)px);
             const unsigned char *s0 =
