@@ -443,6 +443,7 @@ typedef struct ctx {
     float *tmax;               /* per TILE_W samples of a band row: their farthest
                                 * depth once the front faces are drawn */
     int tiles;                 /* tiles per band row */
+    struct tri_shade *tscache; /* TS_CACHE prepared triangles (shade_band) */
     float *z;
     uint32_t *id;
     unsigned char *rgba;       /* 4 per sample */
@@ -1170,10 +1171,12 @@ static int pixel_interior(const ctx *c, const view *v, int px, int r, int pw, do
     return !(key_dist(v, hi) - key_dist(v, c->pzlo[(size_t)r * (size_t)pw + (size_t)px]) > jump);
 }
 
-/* A small cache of prepared triangles: the pixels of a row meet the same
- * few triangles again and again. What a slot holds does not depend on
- * what it held before, so the picture does not depend on the cache. */
-#define TS_CACHE 8u
+/* A cache of prepared triangles, in the band scratch: a pixel row meets
+ * some tens of triangles, and the rows below it the same ones (256 slots
+ * prepare each of the cow's triangles about once per band, 8 did it eight
+ * times). What a slot holds does not depend on what it held before, so
+ * the picture does not depend on the cache. */
+#define TS_CACHE 256u
 
 static const tri_shade *cached_triangle(const ctx *c, const view *v, tri_shade *cache,
                                         uint32_t t)
@@ -1201,7 +1204,7 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1, unsigned char *p
     int direct = !wire && !p->line_segment_count;
     double jump = 0.04 * (v->dist_hi - v->dist_lo);
     double oalpha = p->outline_rgba[3] / 255.0;
-    tri_shade cache[TS_CACHE];
+    tri_shade *cache = c->tscache;
     size_t bw = (size_t)c->bw;
     if (outlines) {
         rs = (int)(0.9 * k + 0.5);
@@ -1483,6 +1486,7 @@ static void ctx_free(ctx *c)
     mdc__free(&c->al, c->rlo);
     mdc__free(&c->al, c->rhi);
     mdc__free(&c->al, c->tmax);
+    mdc__free(&c->al, c->tscache);
 }
 
 /* The bands [*b0, *b1] (of `rows` sample rows each, from the viewport's
@@ -1658,6 +1662,7 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
             c->puni = (unsigned char *)mdc__malloc_array(&c->al, pixel_cap, 1);
             c->rlo = (int *)mdc__malloc_array(&c->al, rows, sizeof(int));
             c->rhi = (int *)mdc__malloc_array(&c->al, rows, sizeof(int));
+            c->tscache = (struct tri_shade *)mdc__malloc_array(&c->al, TS_CACHE, sizeof(struct tri_shade));
             c->tmax = (float *)mdc__malloc_array(&c->al, rows, (max_band_w + TILE_W - 1) / TILE_W * sizeof(float));
         }
         if (p->outlines && (p->face_rgb || c->face_color) && c->nf) {
@@ -1667,7 +1672,7 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
         }
         if (!c->z || !c->id || !c->rgba || !c->order || !c->active || !c->band_off ||
             !c->band_next || !c->pkey || !c->pzlo || !c->pzhi || !c->pdone ||
-            !c->puni || !c->rlo || !c->rhi || !c->tmax)
+            !c->puni || !c->rlo || !c->rhi || !c->tmax || !c->tscache)
             goto oom;
 
         for (uint32_t y = 0; y < p->height; ++y) {
