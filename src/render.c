@@ -444,6 +444,8 @@ typedef struct ctx {
                                 * depth once the front faces are drawn */
     int tiles;                 /* tiles per band row */
     struct tri_shade *tscache; /* TS_CACHE prepared triangles (shade_band) */
+    int *dlo, *dhi;            /* per buffer row: the columns that may hold
+                                * writes since they were last cleared */
     float *z;
     uint32_t *id;
     unsigned char *rgba;       /* 4 per sample */
@@ -1487,6 +1489,8 @@ static void ctx_free(ctx *c)
     mdc__free(&c->al, c->rhi);
     mdc__free(&c->al, c->tmax);
     mdc__free(&c->al, c->tscache);
+    mdc__free(&c->al, c->dlo);
+    mdc__free(&c->al, c->dhi);
 }
 
 /* The bands [*b0, *b1] (of `rows` sample rows each, from the viewport's
@@ -1522,7 +1526,7 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
     const mdc_render_params *p = c->p;
     double lo[3] = {DBL_MAX, DBL_MAX, DBL_MAX}, hi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
     double half = 0.0, ext[3];
-    size_t n3, max_band_w = 0, band_cap, max_bands;
+    size_t n3, max_band_w = 0, band_cap, max_bands, band_rows_cap = 0;
     int any = 0, halo, band_rows;
 
     c->k = (int)p->supersample;
@@ -1662,6 +1666,9 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
             c->puni = (unsigned char *)mdc__malloc_array(&c->al, pixel_cap, 1);
             c->rlo = (int *)mdc__malloc_array(&c->al, rows, sizeof(int));
             c->rhi = (int *)mdc__malloc_array(&c->al, rows, sizeof(int));
+            c->dlo = (int *)mdc__malloc_array(&c->al, rows, sizeof(int));
+            c->dhi = (int *)mdc__malloc_array(&c->al, rows, sizeof(int));
+            band_rows_cap = rows;
             c->tscache = (struct tri_shade *)mdc__malloc_array(&c->al, TS_CACHE, sizeof(struct tri_shade));
             c->tmax = (float *)mdc__malloc_array(&c->al, rows, (max_band_w + TILE_W - 1) / TILE_W * sizeof(float));
         }
@@ -1672,7 +1679,8 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
         }
         if (!c->z || !c->id || !c->rgba || !c->order || !c->active || !c->band_off ||
             !c->band_next || !c->pkey || !c->pzlo || !c->pzhi || !c->pdone ||
-            !c->puni || !c->rlo || !c->rhi || !c->tmax || !c->tscache)
+            !c->puni || !c->rlo || !c->rhi || !c->tmax || !c->tscache ||
+            !c->dlo || !c->dhi)
             goto oom;
 
         for (uint32_t y = 0; y < p->height; ++y) {
@@ -1687,6 +1695,10 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
             for (size_t i = 0; i < c->nv; ++i)
                 if (!c->vok[i]) c->scr[3 * i] = c->scr[3 * i + 1] = c->scr[3 * i + 2] = NAN;
             setup_view(c, &v, vi, ext);
+            for (size_t r = 0; r < band_rows_cap; ++r) {
+                c->dlo[r] = 0;
+                c->dhi[r] = (int)max_band_w;
+            }
             if (v.vx1 <= v.vx0 || v.vy1 <= v.vy0) continue;
             /* Each triangle is listed under the first band it can touch
              * (a counting sort, so triangles keep their order), and joins
@@ -1712,7 +1724,7 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
                 if (c->active[f] != UINT32_MAX) c->order[c->band_next[c->active[f]]++] = (uint32_t)f;
             for (int b = 0; b < nbands; ++b) {
                 int y0 = v.vy0 + b * band_rows, y1 = y0 + band_rows;
-                size_t nb, keep = 0;
+                size_t keep = 0;
                 if (y1 > v.vy1) y1 = v.vy1;
                 c->bx0 = v.vx0;
                 c->bw = v.vx1 - v.vx0;
@@ -1720,12 +1732,16 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
                 c->bh = (y1 + halo > v.vy1 ? v.vy1 : y1 + halo) - c->by0;
                 c->cy0 = y0;
                 c->cy1 = y1;
-                nb = (size_t)c->bw * (size_t)c->bh;
-                for (size_t i = 0; i < nb; ++i) {
-                    c->z[i] = FLT_MAX;
-                    c->id[i] = NONE_ID;
-                }
+                /* clear what earlier bands of the view may have written
+                 * (within their spans), or all of it first */
                 for (int r = 0; r < c->bh; ++r) {
+                    float *zr = c->z + (size_t)r * (size_t)c->bw;
+                    uint32_t *ir = c->id + (size_t)r * (size_t)c->bw;
+                    int e = c->dhi[r] < c->bw - 1 ? c->dhi[r] : c->bw - 1;
+                    for (int x = c->dlo[r]; x <= e; ++x) {
+                        zr[x] = FLT_MAX;
+                        ir[x] = NONE_ID;
+                    }
                     c->rlo[r] = c->bw;
                     c->rhi[r] = -1;
                 }
@@ -1733,6 +1749,10 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
                     c->active[na++] = c->order[i];
                 /* one band (most pictures): every triangle, no lists */
                 raster_band(c, one_band ? NULL : c->active, one_band ? c->nf : na);
+                for (int r = 0; r < c->bh; ++r) {
+                    c->dlo[r] = c->rlo[r];
+                    c->dhi[r] = c->rhi[r];
+                }
                 for (size_t i = 0; i < na; ++i) {
                     uint32_t f = c->active[i];
                     if (tri_bands(c, &v, f, band_rows, halo, nbands, &b0, &b1) && b1 > b)
