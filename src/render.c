@@ -443,6 +443,9 @@ typedef struct ctx {
     float *tmax;               /* per TILE_W samples of a band row: their farthest
                                 * depth once the front faces are drawn */
     int tiles;                 /* tiles per band row */
+    struct tri_shade *tscache; /* TS_CACHE prepared triangles (shade_band) */
+    int *dlo, *dhi;            /* per buffer row: the columns that may hold
+                                * writes since they were last cleared */
     float *z;
     uint32_t *id;
     unsigned char *rgba;       /* 4 per sample */
@@ -1170,10 +1173,12 @@ static int pixel_interior(const ctx *c, const view *v, int px, int r, int pw, do
     return !(key_dist(v, hi) - key_dist(v, c->pzlo[(size_t)r * (size_t)pw + (size_t)px]) > jump);
 }
 
-/* A small cache of prepared triangles: the pixels of a row meet the same
- * few triangles again and again. What a slot holds does not depend on
- * what it held before, so the picture does not depend on the cache. */
-#define TS_CACHE 8u
+/* A cache of prepared triangles, in the band scratch: a pixel row meets
+ * some tens of triangles, and the rows below it the same ones (256 slots
+ * prepare each of the cow's triangles about once per band, 8 did it eight
+ * times). What a slot holds does not depend on what it held before, so
+ * the picture does not depend on the cache. */
+#define TS_CACHE 256u
 
 static const tri_shade *cached_triangle(const ctx *c, const view *v, tri_shade *cache,
                                         uint32_t t)
@@ -1201,7 +1206,7 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1, unsigned char *p
     int direct = !wire && !p->line_segment_count;
     double jump = 0.04 * (v->dist_hi - v->dist_lo);
     double oalpha = p->outline_rgba[3] / 255.0;
-    tri_shade cache[TS_CACHE];
+    tri_shade *cache = c->tscache;
     size_t bw = (size_t)c->bw;
     if (outlines) {
         rs = (int)(0.9 * k + 0.5);
@@ -1215,10 +1220,17 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1, unsigned char *p
         int by = sy - c->by0, prow = (sy - sy0) / k;
         unsigned char *done = c->pdone + (size_t)prow * (size_t)pw;
         const unsigned char *puni = c->puni + (size_t)(prow + 1) * (size_t)pw;
-        int pa, pb;
-        pixel_reach(c, by, &pa, &pb);
+        int pa, pb, px0 = 0, px1 = pw - 1;
         unsigned char *out = pixels + (size_t)(sy / k) * stride + 4 * (size_t)(c->bx0 / k);
-        for (int bx = 0, px = 0; bx < c->bw; bx += k, ++px) {
+        pixel_reach(c, by, &pa, &pb);
+        if (direct) {
+            /* no span reached the pixels outside [pa, pb]: the output
+             * already holds the background there */
+            memset(done, 1, (size_t)pw);
+            px0 = pa;
+            px1 = pb < pw - 1 ? pb : pw - 1;
+        }
+        for (int px = px0, bx = px0 * k; px <= px1; ++px, bx += k) {
             /* the distinct triangles of this pixel's samples */
             uint32_t gid[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
             double gx[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE], gy[MAX_SUPERSAMPLE * MAX_SUPERSAMPLE];
@@ -1228,12 +1240,6 @@ static void shade_band(ctx *c, const view *v, int sy0, int sy1, unsigned char *p
             const uint32_t *ids = c->id + (size_t)by * bw + (size_t)bx;
             uint32_t t0 = ids[0];
             int ng = 0, uniform = 1, interior;
-            if (direct && (px < pa || px > pb)) {
-                /* no span reached these samples: the output already
-                 * holds the background */
-                done[px] = 1;
-                continue;
-            }
             if (outlines) {
                 uniform = puni[px];
             } else {
@@ -1415,7 +1421,13 @@ static void downsample(const ctx *c, int sy0, int sy1, unsigned char *pixels, si
         const unsigned char *done = c->pdone + (size_t)((sy - sy0) / k) * (size_t)(c->bw / k);
         /* px counts the pixels (the viewport starts at a multiple of k):
          * no division per pixel */
-        for (int sx = c->bx0, px = 0; sx < c->bx0 + c->bw; sx += k, ++px) {
+        int pa = 0, pb = c->bw / k - 1;
+        if (!c->p->wireframe && !c->p->line_segment_count) {
+            /* shade_band() wrote the pixels outside [pa, pb] */
+            pixel_reach(c, sy - c->by0, &pa, &pb);
+            pb = pb < c->bw / k - 1 ? pb : c->bw / k - 1;
+        }
+        for (int px = pa, sx = c->bx0 + pa * k; px <= pb; sx += k, ++px) {
             unsigned sum[4] = {0, 0, 0, 0};
             unsigned char *o = row + 4 * (ox + (size_t)px);
             const unsigned char *s0 =
@@ -1476,6 +1488,9 @@ static void ctx_free(ctx *c)
     mdc__free(&c->al, c->rlo);
     mdc__free(&c->al, c->rhi);
     mdc__free(&c->al, c->tmax);
+    mdc__free(&c->al, c->tscache);
+    mdc__free(&c->al, c->dlo);
+    mdc__free(&c->al, c->dhi);
 }
 
 /* The bands [*b0, *b1] (of `rows` sample rows each, from the viewport's
@@ -1511,7 +1526,7 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
     const mdc_render_params *p = c->p;
     double lo[3] = {DBL_MAX, DBL_MAX, DBL_MAX}, hi[3] = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
     double half = 0.0, ext[3];
-    size_t n3, max_band_w = 0, band_cap, max_bands;
+    size_t n3, max_band_w = 0, band_cap, max_bands, band_rows_cap = 0;
     int any = 0, halo, band_rows;
 
     c->k = (int)p->supersample;
@@ -1651,6 +1666,10 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
             c->puni = (unsigned char *)mdc__malloc_array(&c->al, pixel_cap, 1);
             c->rlo = (int *)mdc__malloc_array(&c->al, rows, sizeof(int));
             c->rhi = (int *)mdc__malloc_array(&c->al, rows, sizeof(int));
+            c->dlo = (int *)mdc__malloc_array(&c->al, rows, sizeof(int));
+            c->dhi = (int *)mdc__malloc_array(&c->al, rows, sizeof(int));
+            band_rows_cap = rows;
+            c->tscache = (struct tri_shade *)mdc__malloc_array(&c->al, TS_CACHE, sizeof(struct tri_shade));
             c->tmax = (float *)mdc__malloc_array(&c->al, rows, (max_band_w + TILE_W - 1) / TILE_W * sizeof(float));
         }
         if (p->outlines && (p->face_rgb || c->face_color) && c->nf) {
@@ -1660,7 +1679,8 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
         }
         if (!c->z || !c->id || !c->rgba || !c->order || !c->active || !c->band_off ||
             !c->band_next || !c->pkey || !c->pzlo || !c->pzhi || !c->pdone ||
-            !c->puni || !c->rlo || !c->rhi || !c->tmax)
+            !c->puni || !c->rlo || !c->rhi || !c->tmax || !c->tscache ||
+            !c->dlo || !c->dhi)
             goto oom;
 
         for (uint32_t y = 0; y < p->height; ++y) {
@@ -1675,6 +1695,10 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
             for (size_t i = 0; i < c->nv; ++i)
                 if (!c->vok[i]) c->scr[3 * i] = c->scr[3 * i + 1] = c->scr[3 * i + 2] = NAN;
             setup_view(c, &v, vi, ext);
+            for (size_t r = 0; r < band_rows_cap; ++r) {
+                c->dlo[r] = 0;
+                c->dhi[r] = (int)max_band_w;
+            }
             if (v.vx1 <= v.vx0 || v.vy1 <= v.vy0) continue;
             /* Each triangle is listed under the first band it can touch
              * (a counting sort, so triangles keep their order), and joins
@@ -1700,7 +1724,7 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
                 if (c->active[f] != UINT32_MAX) c->order[c->band_next[c->active[f]]++] = (uint32_t)f;
             for (int b = 0; b < nbands; ++b) {
                 int y0 = v.vy0 + b * band_rows, y1 = y0 + band_rows;
-                size_t nb, keep = 0;
+                size_t keep = 0;
                 if (y1 > v.vy1) y1 = v.vy1;
                 c->bx0 = v.vx0;
                 c->bw = v.vx1 - v.vx0;
@@ -1708,12 +1732,16 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
                 c->bh = (y1 + halo > v.vy1 ? v.vy1 : y1 + halo) - c->by0;
                 c->cy0 = y0;
                 c->cy1 = y1;
-                nb = (size_t)c->bw * (size_t)c->bh;
-                for (size_t i = 0; i < nb; ++i) {
-                    c->z[i] = FLT_MAX;
-                    c->id[i] = NONE_ID;
-                }
+                /* clear what earlier bands of the view may have written
+                 * (within their spans), or all of it first */
                 for (int r = 0; r < c->bh; ++r) {
+                    float *zr = c->z + (size_t)r * (size_t)c->bw;
+                    uint32_t *ir = c->id + (size_t)r * (size_t)c->bw;
+                    int e = c->dhi[r] < c->bw - 1 ? c->dhi[r] : c->bw - 1;
+                    for (int x = c->dlo[r]; x <= e; ++x) {
+                        zr[x] = FLT_MAX;
+                        ir[x] = NONE_ID;
+                    }
                     c->rlo[r] = c->bw;
                     c->rhi[r] = -1;
                 }
@@ -1721,6 +1749,10 @@ static mdc_status render_core(ctx *c, unsigned char *pixels, size_t stride, mdc_
                     c->active[na++] = c->order[i];
                 /* one band (most pictures): every triangle, no lists */
                 raster_band(c, one_band ? NULL : c->active, one_band ? c->nf : na);
+                for (int r = 0; r < c->bh; ++r) {
+                    c->dlo[r] = c->rlo[r];
+                    c->dhi[r] = c->rhi[r];
+                }
                 for (size_t i = 0; i < na; ++i) {
                     uint32_t f = c->active[i];
                     if (tri_bands(c, &v, f, band_rows, halo, nbands, &b0, &b1) && b1 > b)
