@@ -382,6 +382,70 @@ static int bedge_cmp(const void *x, const void *y)
     return p->e < r->e ? -1 : p->e > r->e;
 }
 
+static double edge_length(const mdc_mesh *m, const double *q, uint32_t e)
+{
+    const double *pa = q + 3 * (size_t)m->edge_v[2 * (size_t)e], *pb = q + 3 * (size_t)m->edge_v[2 * (size_t)e + 1];
+    double dx = pa[0] - pb[0], dy = pa[1] - pb[1], dz = pa[2] - pb[2];
+    return sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+/* The borders between regions: for every manifold edge whose two triangles
+ * lie in two regions (of one component unless all_components), the edge
+ * both ways, (a, b) and (b, a), sorted by regions then edge. fold: each
+ * edge's fold, or NULL to mark instead whether the two triangles were of
+ * one component (1) or not (0). Returns 0 when out of memory. */
+static int collect_borders(const mdc__alloc *al, const mdc_mesh *m, const uint32_t *tri_comp,
+                           const uint32_t *region, const float *fold, int all_components, bedge **out,
+                           size_t *count)
+{
+    size_t nb = 0, cap = 0;
+    bedge *be = NULL;
+    for (size_t e = 0; e < m->ne; ++e) {
+        uint32_t f, g;
+        if (m->edge_face_off[e + 1] - m->edge_face_off[e] != 2) continue;
+        f = m->edge_face[m->edge_face_off[e]];
+        g = m->edge_face[m->edge_face_off[e] + 1];
+        if (region[f] == region[g] || (!all_components && tri_comp[f] != tri_comp[g])) continue;
+        if (nb + 2 > cap) {
+            size_t nc = cap ? 2 * cap : 256;
+            bedge *b2 = (bedge *)mdc__realloc_array(al, be, nc, sizeof(bedge));
+            if (!b2) {
+                mdc__free(al, be);
+                return 0;
+            }
+            be = b2;
+            cap = nc;
+        }
+        be[nb].a = region[f];
+        be[nb].b = region[g];
+        be[nb].e = (uint32_t)e;
+        be[nb].fold = fold ? fold[e] : tri_comp[f] == tri_comp[g] ? 1.0f : 0.0f;
+        be[nb + 1] = be[nb];
+        be[nb + 1].a = region[g];
+        be[nb + 1].b = region[f];
+        nb += 2;
+    }
+    if (nb) qsort(be, nb, sizeof *be, bedge_cmp);
+    *out = be;
+    *count = nb;
+    return 1;
+}
+
+/* Renumbers regions after unions (roots are the least id of their set):
+ * a component's own id (below ncomp) stays where its first region holds
+ * it, the others follow from ncomp in order of their lowest triangle. */
+static void renumber(uint32_t *parent, uint32_t *region, size_t nf, uint32_t *newid, size_t nreg, size_t ncomp,
+                     size_t *next)
+{
+    memset(newid, 0xff, nreg * sizeof(uint32_t));
+    *next = ncomp;
+    for (size_t t = 0; t < nf; ++t) {
+        uint32_t r = mdc__uf_find(parent, region[t]);
+        if (newid[r] == NONE) newid[r] = r < ncomp ? r : (uint32_t)(*next)++;
+        region[t] = newid[r];
+    }
+}
+
 /* Joins the regions of one component whose common boundary folds inwards
  * by less than `strength` on average (length-weighted; bridged edges
  * count with their own fold, usually none): a weak crease. Regions are
@@ -392,48 +456,25 @@ static mdc_status merge_weak(const mdc__alloc *al, const mdc_mesh *m, const doub
                              double strength)
 {
     const size_t nf = m->nf;
-    size_t nb = 0, cap = 0, nreg = *next;
+    size_t nb = 0, nreg = *next;
     bedge *be = NULL;
     uint32_t *parent = NULL, *newid = NULL;
     mdc_status st = MDC_ERROR_OUT_OF_MEMORY;
-    for (size_t e = 0; e < m->ne; ++e) {
-        uint32_t f, g, ra, rb;
-        if (m->edge_face_off[e + 1] - m->edge_face_off[e] != 2) continue;
-        f = m->edge_face[m->edge_face_off[e]];
-        g = m->edge_face[m->edge_face_off[e] + 1];
-        if (tri_comp[f] != tri_comp[g] || region[f] == region[g]) continue;
-        ra = region[f] < region[g] ? region[f] : region[g];
-        rb = region[f] < region[g] ? region[g] : region[f];
-        if (nb == cap) {
-            size_t nc = cap ? 2 * cap : 256;
-            bedge *b2 = (bedge *)mdc__realloc_array(al, be, nc, sizeof(bedge));
-            if (!b2) goto done;
-            be = b2;
-            cap = nc;
-        }
-        be[nb].a = ra;
-        be[nb].b = rb;
-        be[nb].e = (uint32_t)e;
-        be[nb].fold = fold[e];
-        ++nb;
-    }
+    if (!collect_borders(al, m, tri_comp, region, fold, 0, &be, &nb)) goto done;
     parent = (uint32_t *)mdc__malloc_array(al, nreg, sizeof(uint32_t));
     newid = (uint32_t *)mdc__malloc_array(al, nreg, sizeof(uint32_t));
     if (!parent || !newid) goto done;
     for (size_t r = 0; r < nreg; ++r) parent[r] = (uint32_t)r;
-    if (nb) qsort(be, nb, sizeof *be, bedge_cmp);
     for (size_t i = 0; i < nb;) {
         size_t j = i;
         double len = 0.0, sum = 0.0;
         for (; j < nb && be[j].a == be[i].a && be[j].b == be[i].b; ++j) {
-            const uint32_t e = be[j].e;
-            const double *pa = q + 3 * (size_t)m->edge_v[2 * (size_t)e], *pb = q + 3 * (size_t)m->edge_v[2 * (size_t)e + 1];
-            double dx = pa[0] - pb[0], dy = pa[1] - pb[1], dz = pa[2] - pb[2];
-            double l = sqrt(dx * dx + dy * dy + dz * dz);
+            double l = edge_length(m, q, be[j].e);
             len += l;
             sum += l * (double)be[j].fold;
         }
-        if (len > 0.0 && sum < strength * len) {
+        /* each pair is listed both ways; one is enough */
+        if (be[i].a < be[i].b && len > 0.0 && sum < strength * len) {
             uint32_t ra = mdc__uf_find(parent, be[i].a), rb = mdc__uf_find(parent, be[i].b);
             if (ra != rb) {
                 if (rb < ra) parent[ra] = rb;
@@ -442,15 +483,7 @@ static mdc_status merge_weak(const mdc__alloc *al, const mdc_mesh *m, const doub
         }
         i = j;
     }
-    /* renumber: roots are the least id of their set, so a component's own
-     * id (below ncomp) stays where its first region holds it */
-    memset(newid, 0xff, nreg * sizeof(uint32_t));
-    *next = ncomp;
-    for (size_t t = 0; t < nf; ++t) {
-        uint32_t r = mdc__uf_find(parent, region[t]);
-        if (newid[r] == NONE) newid[r] = r < ncomp ? r : (uint32_t)(*next)++;
-        region[t] = newid[r];
-    }
+    renumber(parent, region, nf, newid, nreg, ncomp, next);
     st = MDC_OK;
 done:
     mdc__free(al, be);
@@ -474,7 +507,7 @@ mdc_status mdc__crease_bands(const mdc__alloc *al, const mdc_mesh *m, const doub
                              mdc_diag *diag)
 {
     const size_t nf = m->nf;
-    size_t nb = 0, cap = 0;
+    size_t nb = 0;
     bedge *be = NULL; /* (region, neighbour region) both ways, with the edge */
     uint32_t *parent = NULL, *best = NULL;
     double *area = NULL, *own = NULL, *other = NULL, *bestlen = NULL;
@@ -491,30 +524,7 @@ mdc_status mdc__crease_bands(const mdc__alloc *al, const mdc_mesh *m, const doub
         const uint32_t *tv = m->tri + 3 * t;
         area[region[t]] += mdc__tri_area(q + 3 * (size_t)tv[0], q + 3 * (size_t)tv[1], q + 3 * (size_t)tv[2]);
     }
-    for (size_t e = 0; e < m->ne; ++e) {
-        uint32_t f, g;
-        if (m->edge_face_off[e + 1] - m->edge_face_off[e] != 2) continue;
-        f = m->edge_face[m->edge_face_off[e]];
-        g = m->edge_face[m->edge_face_off[e] + 1];
-        if (region[f] == region[g]) continue;
-        if (nb + 2 > cap) {
-            size_t nc = cap ? 2 * cap : 256;
-            bedge *b2 = (bedge *)mdc__realloc_array(al, be, nc, sizeof(bedge));
-            if (!b2) goto done;
-            be = b2;
-            cap = nc;
-        }
-        be[nb].a = region[f];
-        be[nb].b = region[g];
-        be[nb].e = (uint32_t)e;
-        be[nb].fold = tri_comp[f] == tri_comp[g] ? 1.0f : 0.0f; /* 1: a crease border */
-        ++nb;
-        be[nb] = be[nb - 1];
-        be[nb].a = region[g];
-        be[nb].b = region[f];
-        ++nb;
-    }
-    if (nb) qsort(be, nb, sizeof *be, bedge_cmp);
+    if (!collect_borders(al, m, tri_comp, region, NULL, 1, &be, &nb)) goto done;
     for (size_t r = 0; r < nreg; ++r) {
         parent[r] = (uint32_t)r;
         best[r] = NONE;
@@ -524,10 +534,7 @@ mdc_status mdc__crease_bands(const mdc__alloc *al, const mdc_mesh *m, const doub
         double len_own = 0.0, len_other = 0.0;
         /* merged fragments mix the two kinds of border between one pair */
         for (; j < nb && be[j].a == be[i].a && be[j].b == be[i].b; ++j) {
-            const uint32_t e = be[j].e;
-            const double *pa = q + 3 * (size_t)m->edge_v[2 * (size_t)e], *pb = q + 3 * (size_t)m->edge_v[2 * (size_t)e + 1];
-            double dx = pa[0] - pb[0], dy = pa[1] - pb[1], dz = pa[2] - pb[2];
-            double l = sqrt(dx * dx + dy * dy + dz * dz);
+            double l = edge_length(m, q, be[j].e);
             if (be[j].fold > 0.5f) len_own += l;
             else len_other += l;
         }
@@ -653,7 +660,7 @@ static mdc_status merge_tiny(const mdc__alloc *al, const mdc_mesh *m, const doub
                              uint32_t *region, size_t ncomp, size_t *next, double min_area)
 {
     const size_t nf = m->nf;
-    size_t nb = 0, cap = 0, nreg = *next, npair = 0;
+    size_t nb = 0, nreg = *next, npair = 0;
     bedge *be = NULL;
     uint32_t *parent = NULL, *newid = NULL, *pair_off = NULL;
     double *area = NULL, *part_area = NULL, *order = NULL, *pair_len = NULL;
@@ -672,30 +679,7 @@ static mdc_status merge_tiny(const mdc__alloc *al, const mdc_mesh *m, const doub
         area[region[t]] += a;
         part_area[m->face_part[t]] += a;
     }
-    for (size_t e = 0; e < m->ne; ++e) {
-        uint32_t f, g;
-        if (m->edge_face_off[e + 1] - m->edge_face_off[e] != 2) continue;
-        f = m->edge_face[m->edge_face_off[e]];
-        g = m->edge_face[m->edge_face_off[e] + 1];
-        if (tri_comp[f] != tri_comp[g] || region[f] == region[g]) continue;
-        if (nb + 2 > cap) {
-            size_t nc = cap ? 2 * cap : 256;
-            bedge *b2 = (bedge *)mdc__realloc_array(al, be, nc, sizeof(bedge));
-            if (!b2) goto done;
-            be = b2;
-            cap = nc;
-        }
-        be[nb].a = region[f];
-        be[nb].b = region[g];
-        be[nb].e = (uint32_t)e;
-        be[nb].fold = 0.0f;
-        ++nb;
-        be[nb] = be[nb - 1];
-        be[nb].a = region[g];
-        be[nb].b = region[f];
-        ++nb;
-    }
-    if (nb) qsort(be, nb, sizeof *be, bedge_cmp);
+    if (!collect_borders(al, m, tri_comp, region, NULL, 0, &be, &nb)) goto done;
     /* the pairs of each region with their border lengths, CSR by region */
     pair_b = (uint32_t *)mdc__malloc_array(al, nb ? nb : 1, sizeof(uint32_t));
     pair_len = (double *)mdc__malloc_array(al, nb ? nb : 1, sizeof(double));
@@ -703,12 +687,7 @@ static mdc_status merge_tiny(const mdc__alloc *al, const mdc_mesh *m, const doub
     for (size_t i = 0; i < nb;) {
         size_t j = i;
         double len = 0.0;
-        for (; j < nb && be[j].a == be[i].a && be[j].b == be[i].b; ++j) {
-            const uint32_t e = be[j].e;
-            const double *pa = q + 3 * (size_t)m->edge_v[2 * (size_t)e], *pb = q + 3 * (size_t)m->edge_v[2 * (size_t)e + 1];
-            double dx = pa[0] - pb[0], dy = pa[1] - pb[1], dz = pa[2] - pb[2];
-            len += sqrt(dx * dx + dy * dy + dz * dz);
-        }
+        for (; j < nb && be[j].a == be[i].a && be[j].b == be[i].b; ++j) len += edge_length(m, q, be[j].e);
         pair_b[npair] = be[i].b;
         pair_len[npair] = len;
         pair_off[be[i].a + 1]++;
@@ -750,13 +729,7 @@ static mdc_status merge_tiny(const mdc__alloc *al, const mdc_mesh *m, const doub
             }
         }
     }
-    memset(newid, 0xff, nreg * sizeof(uint32_t));
-    *next = ncomp;
-    for (size_t t = 0; t < nf; ++t) {
-        uint32_t r = mdc__uf_find(parent, region[t]);
-        if (newid[r] == NONE) newid[r] = r < ncomp ? r : (uint32_t)(*next)++;
-        region[t] = newid[r];
-    }
+    renumber(parent, region, nf, newid, nreg, ncomp, next);
     st = MDC_OK;
 done:
     mdc__free(al, be);
