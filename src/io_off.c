@@ -93,6 +93,39 @@ static int off_token(off *o, const char **tb, const char **te, mdc_status *st)
 
 /* The records as one stream of tokens, from where the counts ended: each
  * vertex takes 3 + `extra` numbers, each face its count and indices. */
+/* A face's vertex count against the limits, before its triangles are made. */
+static mdc_status face_count_ok(off *o, const mdc_mesh_params *pr, const mdc__soup *s, uint64_t n)
+{
+    if (n < 3)
+        return off_fail(o, MDC_ERROR_PARSE, s->nf, "a face needs at least 3 vertices; this one has %llu",
+                        (unsigned long long)n);
+    if (n > pr->max_polygon_vertices)
+        return off_fail(o, MDC_ERROR_LIMIT_EXCEEDED, s->nf,
+                        "a face has %llu vertices, more than max_polygon_vertices (%u)",
+                        (unsigned long long)n, (unsigned)pr->max_polygon_vertices);
+    if ((uint64_t)s->nf + (n - 2) > pr->max_faces)
+        return off_fail(o, MDC_ERROR_LIMIT_EXCEEDED, MDC_DIAG_NONE, "more triangles than max_faces (%llu)",
+                        (unsigned long long)pr->max_faces);
+    return MDC_OK;
+}
+
+/* Corner k (index v) of a face, fan-triangulated from its first corner:
+ * from the third corner on, each adds a triangle (room is made already). */
+static void fan_corner(mdc__soup *s, uint64_t k, uint32_t v, uint32_t *a, uint32_t *b)
+{
+    if (k == 0) {
+        *a = v;
+    } else if (k == 1) {
+        *b = v;
+    } else {
+        uint32_t *tr = s->tri + 3 * s->nf++;
+        tr[0] = *a;
+        tr[1] = *b;
+        tr[2] = v;
+        *b = v;
+    }
+}
+
 static mdc_status off_stream(const mdc__alloc *al, const mdc_mesh_params *pr, off *o,
                              mdc__soup *s, uint64_t nv, uint64_t nf, int extra)
 {
@@ -134,16 +167,8 @@ static mdc_status off_stream(const mdc__alloc *al, const mdc_mesh_params *pr, of
         if (*p == '-' || mdc__parse_uint64(&p, te, &n) != MDC__NUM_OK || p != te)
             return off_fail(o, MDC_ERROR_PARSE, s->nf, "expected a face's vertex count, found %s",
                             mdc__quote(q, tb, te));
-        if (n < 3)
-            return off_fail(o, MDC_ERROR_PARSE, s->nf, "a face needs at least 3 vertices; this one has %llu",
-                            (unsigned long long)n);
-        if (n > pr->max_polygon_vertices)
-            return off_fail(o, MDC_ERROR_LIMIT_EXCEEDED, s->nf,
-                            "a face has %llu vertices, more than max_polygon_vertices (%u)",
-                            (unsigned long long)n, (unsigned)pr->max_polygon_vertices);
-        if ((uint64_t)s->nf + (n - 2) > pr->max_faces)
-            return off_fail(o, MDC_ERROR_LIMIT_EXCEEDED, MDC_DIAG_NONE, "more triangles than max_faces (%llu)",
-                            (unsigned long long)pr->max_faces);
+        st = face_count_ok(o, pr, s, n);
+        if (st != MDC_OK) return st;
         {
             /* room for the triangles the bytes left can hold, not for
              * what the count claims */
@@ -171,17 +196,7 @@ static mdc_status off_stream(const mdc__alloc *al, const mdc_mesh_params *pr, of
                 return off_fail(o, MDC_ERROR_INDEX_OUT_OF_RANGE, s->nf,
                                 "vertex index %s is out of range: the file has %llu vertices",
                                 mdc__quote(q, tb, te), (unsigned long long)nv);
-            if (k == 0) {
-                a = (uint32_t)v;
-            } else if (k == 1) {
-                b = (uint32_t)v;
-            } else {
-                uint32_t *tr = s->tri + 3 * s->nf++;
-                tr[0] = a;
-                tr[1] = b;
-                tr[2] = (uint32_t)v;
-                b = (uint32_t)v;
-            }
+            fan_corner(s, k, (uint32_t)v, &a, &b);
         }
     }
     r = off_token(o, &tb, &te, &st);
@@ -319,17 +334,8 @@ static mdc_status off_read(const mdc__alloc *al, const mdc_mesh_params *pr, off 
         if (!off_uint(&p, le, &n))
             return off_fail(o, MDC_ERROR_PARSE, s->nf, "expected a face's vertex count, found %s",
                             mdc__quote(q, ls, mdc__token_end(ls, le)));
-        if (n < 3)
-            return off_fail(o, MDC_ERROR_PARSE, s->nf,
-                            "a face needs at least 3 vertices; this one has %llu",
-                            (unsigned long long)n);
-        if (n > pr->max_polygon_vertices)
-            return off_fail(o, MDC_ERROR_LIMIT_EXCEEDED, s->nf,
-                            "a face has %llu vertices, more than max_polygon_vertices (%u)",
-                            (unsigned long long)n, (unsigned)pr->max_polygon_vertices);
-        if ((uint64_t)s->nf + (n - 2) > pr->max_faces)
-            return off_fail(o, MDC_ERROR_LIMIT_EXCEEDED, MDC_DIAG_NONE,
-                            "more triangles than max_faces (%llu)", (unsigned long long)pr->max_faces);
+        st = face_count_ok(o, pr, s, n);
+        if (st != MDC_OK) return st;
         {
             /* room for the triangles the line can hold (an index and a
              * blank each), not for what the count claims: a count of 65536
@@ -356,17 +362,7 @@ static mdc_status off_read(const mdc__alloc *al, const mdc_mesh_params *pr, off 
                 return off_fail(o, MDC_ERROR_INDEX_OUT_OF_RANGE, s->nf,
                                 "vertex index %s is out of range: the file has %llu vertices",
                                 mdc__quote(q, t, mdc__token_end(t, le)), (unsigned long long)nv);
-            if (k == 0) {
-                a = (uint32_t)v;
-            } else if (k == 1) {
-                b = (uint32_t)v;
-            } else {
-                uint32_t *tr = s->tri + 3 * s->nf++;
-                tr[0] = a;
-                tr[1] = b;
-                tr[2] = (uint32_t)v;
-                b = (uint32_t)v;
-            }
+            fan_corner(s, k, (uint32_t)v, &a, &b);
         }
         st = off_rest(o, p, le, "face colour value");
         if (st != MDC_OK) return st;
