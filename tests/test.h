@@ -213,4 +213,39 @@ static inline unsigned char *test_read_file(const char *path, size_t *size)
     return buf;
 }
 
+/* A growable byte sink for the library's writers (mdc_write_fn): the bytes
+ * written so far, and a refusal once more than fail_after bytes would be
+ * held (-1: never). Start from test_bytes_new(); free(data) at the end. */
+typedef struct test_bytes {
+    unsigned char *data;
+    size_t size, cap;
+    long fail_after;
+} test_bytes;
+
+static inline int test_bytes_sink(void *user, const void *data, size_t size)
+{
+    test_bytes *b = (test_bytes *)user;
+    if (b->fail_after >= 0 && b->size + size > (size_t)b->fail_after) return 1;
+    if (b->size + size > b->cap) {
+        size_t cap = b->cap ? b->cap : 4096;
+        unsigned char *p;
+        while (cap < b->size + size) cap *= 2;
+        p = (unsigned char *)realloc(b->data, cap);
+        if (!p) return 1;
+        b->data = p;
+        b->cap = cap;
+    }
+    memcpy(b->data + b->size, data, size);
+    b->size += size;
+    return 0;
+}
+
+static inline test_bytes test_bytes_new(void)
+{
+    test_bytes b;
+    memset(&b, 0, sizeof b);
+    b.fail_after = -1;
+    return b;
+}
+
 #endif /* MDC_TEST_H */

@@ -16,39 +16,10 @@
 
 #include <stddef.h>
 
-/* ---- a growable byte sink ------------------------------------------------------- */
-
-typedef struct bytes {
-    unsigned char *data;
-    size_t size, cap;
-    long fail_after; /* refuse the call after this many bytes (-1: never) */
-} bytes;
-
-static int bytes_sink(void *user, const void *data, size_t size)
-{
-    bytes *b = (bytes *)user;
-    if (b->fail_after >= 0 && b->size + size > (size_t)b->fail_after) return 1;
-    if (b->size + size > b->cap) {
-        size_t cap = b->cap ? b->cap : 4096;
-        unsigned char *p;
-        while (cap < b->size + size) cap *= 2;
-        p = (unsigned char *)realloc(b->data, cap);
-        if (!p) return 1;
-        b->data = p;
-        b->cap = cap;
-    }
-    memcpy(b->data + b->size, data, size);
-    b->size += size;
-    return 0;
-}
-
-static bytes bytes_new(void)
-{
-    bytes b;
-    memset(&b, 0, sizeof b);
-    b.fail_after = -1;
-    return b;
-}
+/* the byte sink of test.h, under the short names this file uses */
+typedef test_bytes bytes;
+#define bytes_sink test_bytes_sink
+#define bytes_new test_bytes_new
 
 /* ---- a JSON reader for the files written here ---------------------------------- */
 

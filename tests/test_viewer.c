@@ -23,27 +23,9 @@
 
 static char g_chromium[1024]; /* test-process setting, not library state */
 
-typedef struct bytes {
-    unsigned char *data;
-    size_t size, cap;
-} bytes;
-
-static int bytes_sink(void *user, const void *data, size_t size)
-{
-    bytes *b = (bytes *)user;
-    if (b->size + size > b->cap) {
-        size_t cap = b->cap ? b->cap : 4096;
-        unsigned char *p;
-        while (cap < b->size + size) cap *= 2;
-        p = (unsigned char *)realloc(b->data, cap);
-        if (!p) return 1;
-        b->data = p;
-        b->cap = cap;
-    }
-    memcpy(b->data + b->size, data, size);
-    b->size += size;
-    return 0;
-}
+/* the byte sink of test.h, under the short names this file uses */
+typedef test_bytes bytes;
+#define bytes_sink test_bytes_sink
 
 typedef struct cow {
     mdc_mesh *mesh;
@@ -127,7 +109,7 @@ TEST(page_holds_the_glb_and_nothing_from_elsewhere)
     char path[1100], err[256];
     unsigned char *page, *glb = NULL, *skel = NULL;
     size_t size = 0, n = 0, sn = 0;
-    bytes want = {NULL, 0, 0}, want_skel = {NULL, 0, 0};
+    bytes want = test_bytes_new(), want_skel = test_bytes_new();
     ASSERT_TRUE(cow_open(&c));
     page_path(path, sizeof path, "viewer_cow_page.html");
     ASSERT_EQ(mdx_viewer_write_html(path, c.mesh, c.labels, c.dc, "cow <&> \"test\"", 1, err, sizeof err), 0);
