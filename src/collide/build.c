@@ -656,18 +656,7 @@ mdc_status mdc_bvh_build(const mdc_mesh *mesh, const mdc_decomp *decomp, const m
     h->stats.triangles = nf;
     h->stats.components = ncomp;
     h->stats.top_nodes = top_nodes;
-    mdc__free(b.al, (void *)b.tri);
-    mdc__free(b.al, b.order);
-    mdc__free(b.al, stack);
-    mdc__free(b.al, roots);
-    mdc__free(b.al, g.comp_first);
-    mdc__free(b.al, g.comp_count);
-    mdc__free(b.al, g.comp_next);
-    mdc__free(b.al, g.comp_mom);
-    builder_free(&b);
-    mdc__diag_ok(diag);
-    *out = h;
-    return MDC_OK;
+    st = MDC_OK;
 
 fail:
     mdc__free(b.al, (void *)b.tri);
@@ -679,8 +668,13 @@ fail:
     mdc__free(b.al, g.comp_next);
     mdc__free(b.al, g.comp_mom);
     builder_free(&b);
-    mdc_bvh_free(h);
-    return st;
+    if (st != MDC_OK) {
+        mdc_bvh_free(h);
+        return st;
+    }
+    mdc__diag_ok(diag);
+    *out = h;
+    return MDC_OK;
 }
 
 void mdc_bvh_free(mdc_bvh *h)
